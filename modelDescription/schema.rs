@@ -1,0 +1,488 @@
+// Types of the single-source FMI 2.0 variable table.
+//
+// This file is `include!`d both by `build.rs` (which writes modelDescription.xml and the value
+// references from it) and by `src/model_description.rs` (which exposes the same table to the
+// FMI layer), so the XML and the code are generated from the same bytes. It must therefore
+// stay free of inner attributes and of dependencies other than `core`.
+
+/// FMI base type of a scalar variable as written in the table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BaseType {
+    /// `<Real>`: a 64-bit float.
+    Real,
+    /// `<Integer>`: a 32-bit signed integer.
+    Integer,
+    /// `<Boolean>`: `fmi2Boolean`.
+    Boolean,
+    /// `<Enumeration declaredType="..">`, naming an [`EnumType`] of `ENUM_TYPES`.
+    Enumeration(&'static str),
+}
+
+/// Value-reference space of a base type, i.e. which `fmi2Get*/fmi2Set*` family reaches it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BaseKind {
+    /// `fmi2GetReal` / `fmi2SetReal`.
+    Real,
+    /// `fmi2GetInteger` / `fmi2SetInteger` (also reaches Enumeration variables).
+    Integer,
+    /// `fmi2GetBoolean` / `fmi2SetBoolean`.
+    Boolean,
+    /// `fmi2GetString` / `fmi2SetString` (this model has no String variable).
+    String,
+}
+
+impl BaseType {
+    /// Value-reference space of this base type; Enumeration shares the Integer space.
+    pub const fn kind(&self) -> BaseKind {
+        match self {
+            BaseType::Real => BaseKind::Real,
+            BaseType::Integer | BaseType::Enumeration(_) => BaseKind::Integer,
+            BaseType::Boolean => BaseKind::Boolean,
+        }
+    }
+
+    /// XML element name of the type-specific child of `<ScalarVariable>`.
+    pub const fn element(&self) -> &'static str {
+        match self {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::Enumeration(_) => "Enumeration",
+        }
+    }
+}
+
+/// FMI 2.0 `causality` attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Set by the environment before initialisation (`initial="exact"`, start given).
+    Parameter,
+    /// Computed by the FMU from parameters during initialisation.
+    CalculatedParameter,
+    /// Set by the environment during the simulation (start given, no `initial`).
+    Input,
+    /// Computed by the FMU, readable by the environment.
+    Output,
+    /// The independent variable, `time`, s.
+    Independent,
+}
+
+impl Causality {
+    /// Attribute value as spelled in the FMI 2.0 XSD.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Independent => "independent",
+        }
+    }
+}
+
+/// FMI 2.0 `variability` attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Fixed after initialisation.
+    Fixed,
+    /// May be changed by the environment between communication steps (parameters only).
+    Tunable,
+    /// Changes only at events (required for Integer, Boolean and Enumeration outputs).
+    Discrete,
+    /// May change at any time (Real only).
+    Continuous,
+}
+
+impl Variability {
+    /// Attribute value as spelled in the FMI 2.0 XSD.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI 2.0 `initial` attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    /// Initialised with the start value.
+    Exact,
+    /// Start value is an iteration guess.
+    Approx,
+    /// Computed by the FMU during initialisation; no start value.
+    Calculated,
+}
+
+impl Initial {
+    /// Attribute value as spelled in the FMI 2.0 XSD.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// Start value of a variable, typed like its base type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start {
+    /// Start of a Real variable, in the variable's unit.
+    Real(f64),
+    /// Start of an Integer variable.
+    Integer(i32),
+    /// Start of a Boolean variable.
+    Boolean(bool),
+    /// Start of an Enumeration variable: the item value (items are numbered from 1).
+    Enumeration(i32),
+}
+
+/// One row of the variable table: one `<ScalarVariable>`.
+///
+/// Its value reference is not stored here: `build.rs` assigns it from the table order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variable {
+    /// FMI variable name (flat naming convention), also the name of its `vr` constant.
+    pub name: &'static str,
+    /// Human-readable description.
+    pub description: &'static str,
+    /// Base type (and declared enumeration type).
+    pub base: BaseType,
+    /// FMI causality.
+    pub causality: Causality,
+    /// FMI variability.
+    pub variability: Variability,
+    /// FMI `initial`, `None` where the attribute must be absent (inputs, `time`).
+    pub initial: Option<Initial>,
+    /// Start value, `None` where the attribute must be absent.
+    pub start: Option<Start>,
+    /// Unit name (declared in `UNITS`), Real only.
+    pub unit: Option<&'static str>,
+    /// Display unit name (declared under `unit` in `UNITS`), Real only.
+    pub display_unit: Option<&'static str>,
+    /// Inclusive lower bound in `unit`, as declared in the XML (Real and Integer).
+    pub min: Option<f64>,
+    /// Inclusive upper bound in `unit`, as declared in the XML (Real and Integer).
+    pub max: Option<f64>,
+}
+
+impl Variable {
+    const fn new(
+        name: &'static str,
+        base: BaseType,
+        causality: Causality,
+        variability: Variability,
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            description,
+            base,
+            causality,
+            variability,
+            initial: None,
+            start: None,
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+        }
+    }
+
+    /// The independent variable (Real, continuous, no start), in `unit`.
+    pub const fn independent(name: &'static str, unit: &'static str, desc: &'static str) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Real,
+            Causality::Independent,
+            Variability::Continuous,
+            desc,
+        );
+        v.unit = Some(unit);
+        v
+    }
+
+    /// A fixed Real parameter with `initial="exact"` and the given start, in `unit`.
+    pub const fn par_real(
+        name: &'static str,
+        unit: &'static str,
+        start: f64,
+        desc: &'static str,
+    ) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Real,
+            Causality::Parameter,
+            Variability::Fixed,
+            desc,
+        );
+        v.unit = Some(unit);
+        v.initial = Some(Initial::Exact);
+        v.start = Some(Start::Real(start));
+        v
+    }
+
+    /// A fixed Integer parameter with `initial="exact"` and the given start.
+    pub const fn par_int(name: &'static str, start: i32, desc: &'static str) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Integer,
+            Causality::Parameter,
+            Variability::Fixed,
+            desc,
+        );
+        v.initial = Some(Initial::Exact);
+        v.start = Some(Start::Integer(start));
+        v
+    }
+
+    /// A fixed Enumeration parameter of type `type_name` starting at item value `start`.
+    pub const fn par_enum(
+        name: &'static str,
+        type_name: &'static str,
+        start: i32,
+        desc: &'static str,
+    ) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Enumeration(type_name),
+            Causality::Parameter,
+            Variability::Fixed,
+            desc,
+        );
+        v.initial = Some(Initial::Exact);
+        v.start = Some(Start::Enumeration(start));
+        v
+    }
+
+    /// A continuous Real input with the given start (no `initial` attribute), in `unit`.
+    pub const fn input_real(
+        name: &'static str,
+        unit: &'static str,
+        start: f64,
+        desc: &'static str,
+    ) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Real,
+            Causality::Input,
+            Variability::Continuous,
+            desc,
+        );
+        v.unit = Some(unit);
+        v.start = Some(Start::Real(start));
+        v
+    }
+
+    /// A continuous Real output, `initial="calculated"`, no start, in `unit`.
+    pub const fn output_real(name: &'static str, unit: &'static str, desc: &'static str) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Real,
+            Causality::Output,
+            Variability::Continuous,
+            desc,
+        );
+        v.unit = Some(unit);
+        v.initial = Some(Initial::Calculated);
+        v
+    }
+
+    /// A discrete Boolean output, `initial="calculated"`, no start.
+    pub const fn output_bool(name: &'static str, desc: &'static str) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Boolean,
+            Causality::Output,
+            Variability::Discrete,
+            desc,
+        );
+        v.initial = Some(Initial::Calculated);
+        v
+    }
+
+    /// A fixed Real calculated parameter, `initial="calculated"`, no start, in `unit`.
+    pub const fn calc_real(name: &'static str, unit: &'static str, desc: &'static str) -> Self {
+        let mut v = Self::new(
+            name,
+            BaseType::Real,
+            Causality::CalculatedParameter,
+            Variability::Fixed,
+            desc,
+        );
+        v.unit = Some(unit);
+        v.initial = Some(Initial::Calculated);
+        v
+    }
+
+    /// The same variable with a display unit (declared under its unit in `UNITS`).
+    pub const fn display(mut self, display_unit: &'static str) -> Self {
+        self.display_unit = Some(display_unit);
+        self
+    }
+
+    /// The same variable with an inclusive lower bound, in its unit.
+    pub const fn min(mut self, min: f64) -> Self {
+        self.min = Some(min);
+        self
+    }
+
+    /// The same variable with an inclusive upper bound, in its unit.
+    pub const fn max(mut self, max: f64) -> Self {
+        self.max = Some(max);
+        self
+    }
+
+    /// The same variable with `variability="tunable"` (parameters only).
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Real start value, `None` if the variable has no Real start.
+    pub const fn start_real(&self) -> Option<f64> {
+        match self.start {
+            Some(Start::Real(x)) => Some(x),
+            _ => None,
+        }
+    }
+
+    /// Integer or Enumeration start value, `None` if the variable has none.
+    pub const fn start_integer(&self) -> Option<i32> {
+        match self.start {
+            Some(Start::Integer(x)) | Some(Start::Enumeration(x)) => Some(x),
+            _ => None,
+        }
+    }
+
+    /// Boolean start value, `None` if the variable has none.
+    pub const fn start_boolean(&self) -> Option<bool> {
+        match self.start {
+            Some(Start::Boolean(x)) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+/// SI base-unit exponents and the affine conversion of a `<Unit>`:
+/// value_in_SI = factor * value_in_unit + offset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseUnit {
+    /// Exponent of kg.
+    pub kg: i32,
+    /// Exponent of m.
+    pub m: i32,
+    /// Exponent of s.
+    pub s: i32,
+    /// Exponent of rad.
+    pub rad: i32,
+    /// Factor to the SI base units (1 for every unit of this model).
+    pub factor: f64,
+    /// Offset to the SI base units (0 for every unit of this model).
+    pub offset: f64,
+}
+
+impl BaseUnit {
+    /// A coherent SI unit kg^kg * m^m * s^s * rad^rad, factor 1, offset 0.
+    pub const fn si(kg: i32, m: i32, s: i32, rad: i32) -> Self {
+        BaseUnit {
+            kg,
+            m,
+            s,
+            rad,
+            factor: 1.0,
+            offset: 0.0,
+        }
+    }
+}
+
+/// A `<DisplayUnit>`: value_in_display_unit = factor * value_in_unit + offset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisplayUnit {
+    /// Display unit name, e.g. `mm`.
+    pub name: &'static str,
+    /// Factor from the unit to the display unit, e.g. 1000 for m to mm.
+    pub factor: f64,
+    /// Offset from the unit to the display unit.
+    pub offset: f64,
+}
+
+/// A `<Unit>` of `<UnitDefinitions>`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    /// Unit name as used in the `unit` attribute.
+    pub name: &'static str,
+    /// SI decomposition, `None` for units whose exponents are not integers (e.g. N/m^(n+1)).
+    pub base: Option<BaseUnit>,
+    /// Display units offered for this unit.
+    pub display_units: &'static [DisplayUnit],
+}
+
+/// One `<Item>` of an enumeration type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnumItem {
+    /// Item name, e.g. `soil`.
+    pub name: &'static str,
+    /// Item value (1-based, contiguous).
+    pub value: i32,
+    /// Human-readable description.
+    pub description: &'static str,
+}
+
+/// An enumeration `<SimpleType>` of `<TypeDefinitions>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnumType {
+    /// Type name, referenced by `BaseType::Enumeration`.
+    pub name: &'static str,
+    /// Human-readable description.
+    pub description: &'static str,
+    /// Items in declaration order.
+    pub items: &'static [EnumItem],
+}
+
+impl EnumType {
+    /// The item with value `value`, if any.
+    pub fn item_by_value(&self, value: i32) -> Option<&'static EnumItem> {
+        self.items.iter().find(|i| i.value == value)
+    }
+
+    /// The item named `name`, if any.
+    pub fn item_by_name(&self, name: &str) -> Option<&'static EnumItem> {
+        self.items.iter().find(|i| i.name == name)
+    }
+
+    /// Smallest item value.
+    pub fn min_value(&self) -> Option<i32> {
+        self.items.iter().map(|i| i.value).min()
+    }
+
+    /// Largest item value.
+    pub fn max_value(&self) -> Option<i32> {
+        self.items.iter().map(|i| i.value).max()
+    }
+}
+
+/// A `<Category>` of `<LogCategories>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LogCategory {
+    /// Category name passed to `fmi2SetDebugLogging` and the logger.
+    pub name: &'static str,
+    /// Human-readable description.
+    pub description: &'static str,
+}
+
+/// `<DefaultExperiment>`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    /// Start time, s.
+    pub start_time: f64,
+    /// Stop time, s.
+    pub stop_time: f64,
+    /// Communication step size, s.
+    pub step_size: f64,
+    /// Relative tolerance of the internal integrator, 1.
+    pub tolerance: f64,
+}

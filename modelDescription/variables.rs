@@ -1,0 +1,252 @@
+// The single-source FMI 2.0 variable table of LunarRoverQuarterCar (contract: notes/VARIABLES.md).
+//
+// `include!`d, together with schema.rs, by build.rs (modelDescription.xml, value references)
+// and by src/model_description.rs (the FMI layer). Value references are never written here:
+// build.rs numbers each base type in table order (Enumeration shares the Integer space),
+// so `time` is Real 0. Every unit and display unit used must be declared in `UNITS`; build.rs
+// refuses the table otherwise.
+
+/// FMI model name and Co-Simulation model identifier (also the shared library's file stem).
+pub const MODEL_IDENTIFIER: &str = "LunarRoverQuarterCar";
+
+/// `modelName` attribute.
+pub const MODEL_NAME: &str = MODEL_IDENTIFIER;
+
+/// `description` attribute of `<fmiModelDescription>`.
+pub const MODEL_DESCRIPTION_TEXT: &str = "Quarter-car model of a lunar rover wheel on deformable \
+     soil (Bekker / Wong-Reece terramechanics) driven over an ISO 8608 road";
+
+/// `author` attribute.
+pub const MODEL_AUTHOR: &str = "lunar_rover project";
+
+/// `version` attribute (model version).
+pub const MODEL_VERSION: &str = "0.1.0";
+
+/// `generationTool` attribute.
+pub const GENERATION_TOOL: &str = "lunar_rover build.rs (quick-xml)";
+
+/// `generationDateAndTime` used when SOURCE_DATE_EPOCH is not set (keeps builds reproducible).
+pub const GENERATION_DATE_FALLBACK: &str = "2025-01-01T00:00:00Z";
+
+/// `<DefaultExperiment>`: 0..10 s, 1 ms communication step, relative tolerance 1e-4.
+pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+    start_time: 0.0,
+    stop_time: 10.0,
+    step_size: 1e-3,
+    tolerance: 1e-4,
+};
+
+/// `<LogCategories>`, in declaration order.
+#[rustfmt::skip]
+pub const LOG_CATEGORIES: &[LogCategory] = &[
+    LogCategory { name: "logEvents", description: "Events: contact changes, parameter changes, resets" },
+    LogCategory { name: "logStatusWarning", description: "Calls returning fmi2Warning" },
+    LogCategory { name: "logStatusDiscard", description: "Calls returning fmi2Discard" },
+    LogCategory { name: "logStatusError", description: "Calls returning fmi2Error" },
+    LogCategory { name: "logStatusFatal", description: "Calls returning fmi2Fatal" },
+    LogCategory { name: "logAll", description: "Every message" },
+    LogCategory { name: "logCalls", description: "Every FMI function call with its arguments" },
+];
+
+/// 180 / pi: factor from rad to deg.
+const DEG_PER_RAD: f64 = 57.295_779_513_082_32;
+
+/// A display unit with factor `factor` from its unit and no offset.
+const fn display(name: &'static str, factor: f64) -> DisplayUnit {
+    DisplayUnit {
+        name,
+        factor,
+        offset: 0.0,
+    }
+}
+
+/// A unit with its SI decomposition (`None` for non-integer exponents) and display units.
+const fn unit(
+    name: &'static str,
+    base: Option<BaseUnit>,
+    display_units: &'static [DisplayUnit],
+) -> Unit {
+    Unit {
+        name,
+        base,
+        display_units,
+    }
+}
+
+/// SI decomposition kg^kg * m^m * s^s * rad^rad.
+const fn si(kg: i32, m: i32, s: i32, rad: i32) -> Option<BaseUnit> {
+    Some(BaseUnit::si(kg, m, s, rad))
+}
+
+/// `<UnitDefinitions>`: every unit used by `VARIABLES`, with its SI decomposition
+/// (exponents of kg, m, s, rad) and display units.
+#[rustfmt::skip]
+pub const UNITS: &[Unit] = &[
+    unit("s",         si(0, 0, 1, 0),   &[display("ms", 1000.0)]),
+    unit("m",         si(0, 1, 0, 0),   &[display("mm", 1000.0)]),
+    unit("kg",        si(1, 0, 0, 0),   &[]),
+    unit("N/m",       si(1, 0, -2, 0),  &[]),
+    unit("N.s/m",     si(1, 0, -1, 0),  &[]),
+    unit("m/s2",      si(0, 1, -2, 0),  &[]),
+    unit("N/m^(n+1)", None,             &[]),
+    unit("N/m^(n+2)", None,             &[]),
+    unit("1",         si(0, 0, 0, 0),   &[]),
+    unit("Pa",        si(1, -1, -2, 0), &[display("kPa", 1e-3)]),
+    unit("rad",       si(0, 0, 0, 1),   &[display("deg", DEG_PER_RAD)]),
+    unit("Pa/m",      si(1, -2, -2, 0), &[]),
+    unit("m3",        si(0, 3, 0, 0),   &[]),
+    unit("1/m",       si(0, -1, 0, 0),  &[]),
+    unit("m/s",       si(0, 1, -1, 0),  &[display("km/h", 3.6)]),
+    unit("N",         si(1, 1, -2, 0),  &[]),
+    unit("N.m",       si(1, 2, -2, 0),  &[]),
+    unit("m/s1.75",   None,             &[]),
+    unit("Hz",        si(0, 0, -1, 0),  &[]),
+    unit("1/s",       si(0, 0, -1, 0),  &[]),
+];
+
+/// An enumeration item.
+const fn item(name: &'static str, value: i32, description: &'static str) -> EnumItem {
+    EnumItem {
+        name,
+        value,
+        description,
+    }
+}
+
+/// `<TypeDefinitions>`: the enumeration types (item values start at 1).
+#[rustfmt::skip]
+pub const ENUM_TYPES: &[EnumType] = &[
+    EnumType { name: "ContactModel", description: "Wheel-terrain contact model", items: &[
+        item("rigid", 1, "Rigid wheel on a rigid road (stiff penalty contact)"),
+        item("soil", 2, "Point contact on deformable soil"),
+        item("soil_hysteretic", 3, "Deformable soil with plastic memory and elastic unloading"),
+    ]},
+    EnumType { name: "LoadLaw", description: "Load-sinkage law of the soil contact", items: &[
+        item("paper", 1, "Closed form of the seed paper (eq. 13, corrected)"),
+        item("bekker", 2, "Bekker pressure-sinkage integrated over the contact arc"),
+        item("wong_reece", 3, "Wong-Reece closed form"),
+        item("wong_reece_quadrature", 4, "Wong-Reece stress integrals by quadrature (slip, DP, T)"),
+    ]},
+    EnumType { name: "RoadMethod", description: "Road profile generator", items: &[
+        item("ar1", 1, "AR(1) filtered white noise on a spatial grid"),
+        item("harmonic", 2, "Sum of harmonics sampled from the ISO 8608 PSD"),
+        item("time_filter", 3, "First-order filtered white noise in time"),
+        item("external", 4, "Road height taken from the input q_ext"),
+    ]},
+    EnumType { name: "RoadClass", description: "ISO 8608 road class", items: &[
+        item("A", 1, "Gd(n0) = 16e-6 m3"),
+        item("B", 2, "Gd(n0) = 64e-6 m3"),
+        item("C", 3, "Gd(n0) = 256e-6 m3"),
+        item("D", 4, "Gd(n0) = 1024e-6 m3"),
+        item("E", 5, "Gd(n0) = 4096e-6 m3"),
+        item("F", 6, "Gd(n0) = 16384e-6 m3"),
+        item("G", 7, "Gd(n0) = 65536e-6 m3"),
+        item("H", 8, "Gd(n0) = 262144e-6 m3"),
+        item("custom", 9, "Gd(n0) and w from the parameters Gd_n0 and w"),
+    ]},
+    EnumType { name: "SoilPreset", description: "Soil parameter set", items: &[
+        item("custom", 1, "Use kc, kphi, n, cohesion and phi as given"),
+        item("lunar_nominal", 2, "Lunar nominal soil"),
+        item("lunar_simulant", 3, "Lunar soil simulant"),
+        item("lete_sand", 4, "LETE sand"),
+        item("dry_sand", 5, "Dry sand"),
+        item("sandy_loam", 6, "Sandy loam"),
+        item("clayey_soil", 7, "Clayey soil"),
+        item("snow", 8, "Snow"),
+    ]},
+];
+
+/// 90 deg in rad: upper bound of the internal friction angle.
+const HALF_PI: f64 = core::f64::consts::FRAC_PI_2;
+
+/// `<ModelVariables>` in order; the 1-based position is the ModelStructure index.
+#[rustfmt::skip]
+pub const VARIABLES: &[Variable] = &[
+    // independent
+    Variable::independent("time", "s", "Simulation time"),
+    // parameters
+    Variable::par_real("r", "m", 0.41, "Wheel radius").display("mm").min(0.0),
+    Variable::par_real("b", "m", 0.23, "Wheel width").display("mm").min(0.0),
+    Variable::par_real("m1", "kg", 150.0, "Sprung mass (one corner)").min(0.0),
+    Variable::par_real("m2", "kg", 15.0, "Unsprung mass (wheel)").min(0.0),
+    Variable::par_real("k", "N/m", 6260.0, "Suspension stiffness").min(0.0).tunable(),
+    Variable::par_real("c", "N.s/m", 5753.0, "Suspension damping").min(0.0).tunable(),
+    Variable::par_real("g", "m/s2", 1.62, "Gravitational acceleration").min(0.0),
+    Variable::par_enum("contact_model", "ContactModel", 2, "Contact model (default soil)"),
+    Variable::par_enum("load_law", "LoadLaw", 1, "Load law of the point soil contact (default paper)"),
+    Variable::par_enum("soil_preset", "SoilPreset", 1, "Soil preset; custom uses kc, kphi, n, cohesion, phi"),
+    Variable::par_real("kc", "N/m^(n+1)", 1400.0, "Bekker cohesive modulus"),
+    Variable::par_real("kphi", "N/m^(n+2)", 820000.0, "Bekker frictional modulus").min(0.0),
+    Variable::par_real("n", "1", 1.0, "Sinkage exponent, 0 < n <= 2").min(0.0).max(2.0),
+    Variable::par_real("cohesion", "Pa", 170.0, "Soil cohesion").display("kPa").min(0.0),
+    Variable::par_real("phi", "rad", 0.6108652381980153, "Internal friction angle (35 deg)")
+        .display("deg").min(0.0).max(HALF_PI),
+    Variable::par_real("K", "m", 0.0178, "Shear deformation modulus (paper j0)").display("mm").min(0.0),
+    Variable::par_real("c1", "1", 0.43, "Wong-Reece thetaM coefficient, 0 <= c1 + c2 < 1").min(0.0).max(1.0),
+    Variable::par_real("c2", "1", 0.32, "Wong-Reece thetaM slip coefficient").min(-1.0).max(1.0),
+    Variable::par_real("K_e", "Pa/m", 2e8, "Elastic unloading stiffness of the hysteretic soil").min(0.0),
+    Variable::par_real("c_s", "N.s/m", 0.0, "Soil damping").min(0.0),
+    Variable::par_real("kt", "N/m", 2e6, "Rigid-road contact stiffness").min(0.0),
+    Variable::par_real("zeta_t", "1", 0.3, "Rigid-road contact damping ratio, ct = 2*zeta_t*sqrt(kt*m2)").min(0.0),
+    Variable::par_enum("road_method", "RoadMethod", 1, "Road generator (default ar1)"),
+    Variable::par_enum("road_class", "RoadClass", 5, "ISO 8608 road class (default E)"),
+    Variable::par_int("seed", 1, "Road random seed"),
+    Variable::par_real("Gd_n0", "m3", 4.096e-3, "Gd(n0) for road_class = custom").min(0.0),
+    Variable::par_real("w", "1", 2.0, "PSD exponent for road_class = custom").min(0.0),
+    Variable::par_real("dx_road", "m", 0.01, "Road grid spacing").display("mm").min(0.0),
+    Variable::par_real("n00", "1/m", 0.011, "Road lower cut-off spatial frequency, cycle/m").min(0.0),
+    Variable::par_real("dx_soil", "m", 0.005, "Hysteretic soil node spacing").display("mm").min(0.0),
+    Variable::par_real("h_max", "s", 5e-4, "Maximum internal integration step").display("ms").min(0.0),
+    Variable::par_real("rms_window", "s", 1.0, "Running-RMS window (MTVV)").min(0.0),
+    // inputs
+    Variable::input_real("v", "m/s", 2.7777777777777777, "Forward speed").display("km/h").min(0.0).max(30.0),
+    Variable::input_real("q_ext", "m", 0.0, "External road height (road_method = external)").display("mm"),
+    Variable::input_real("F_ext", "N", 0.0, "External vertical force on the sprung mass"),
+    Variable::input_real("s", "1", 0.0, "Wheel slip").min(-1.0).max(1.0),
+    // outputs
+    Variable::output_real("y1", "m", "Sprung-mass position (absolute, up)").display("mm"),
+    Variable::output_real("y2", "m", "Wheel-centre position").display("mm"),
+    Variable::output_real("v1", "m/s", "Sprung-mass velocity"),
+    Variable::output_real("v2", "m/s", "Wheel velocity"),
+    Variable::output_real("a1", "m/s2", "Sprung-mass acceleration"),
+    Variable::output_real("a2", "m/s2", "Wheel acceleration"),
+    Variable::output_real("d", "m", "Suspension deflection from static").display("mm"),
+    Variable::output_real("X", "m", "Distance travelled"),
+    Variable::output_real("q", "m", "Road height under the wheel centre").display("mm"),
+    Variable::output_real("z", "m", "Sinkage (contact penetration; negative when airborne)").display("mm"),
+    Variable::output_real("Fz", "N", "Vertical contact force").min(0.0),
+    Variable::output_real("Rc", "N", "Compaction / motion resistance"),
+    Variable::output_real("DP", "N", "Drawbar pull (wong_reece_quadrature; 0 otherwise)"),
+    Variable::output_real("T", "N.m", "Driving torque (wong_reece_quadrature; 0 otherwise)"),
+    Variable::output_bool("in_contact", "Wheel in contact"),
+    Variable::output_real("a_w", "m/s2", "Wk-weighted sprung acceleration"),
+    Variable::output_real("a_w_rms", "m/s2", "Weighted RMS since start").min(0.0),
+    Variable::output_real("a_w_running_rms", "m/s2", "Running RMS over rms_window").min(0.0),
+    Variable::output_real("mtvv", "m/s2", "Maximum transient vibration value").min(0.0),
+    Variable::output_real("vdv", "m/s1.75", "Vibration dose value").min(0.0),
+    Variable::output_real("crest_factor", "1", "Peak |a_w| / a_w_rms").min(0.0),
+    Variable::output_real("a_rms", "m/s2", "Unweighted RMS of a1").min(0.0),
+    Variable::output_real("dlc", "1", "Dynamic load coefficient std(Fz)/((m1+m2) g)").min(0.0),
+    Variable::output_real("d_rms", "m", "RMS suspension deflection").display("mm").min(0.0),
+    Variable::output_real("d_peak", "m", "Peak |d|").display("mm").min(0.0),
+    Variable::output_real("airborne_fraction", "1", "Fraction of time airborne").min(0.0).max(1.0),
+    Variable::output_real("z_rms", "m", "RMS sinkage (positive part)").display("mm").min(0.0),
+    Variable::output_real("z_peak", "m", "Peak sinkage").display("mm"),
+    // calculated parameters
+    Variable::calc_real("ks", "N/m^(n+2)", "Equivalent sinkage modulus kc/b + kphi"),
+    Variable::calc_real("ct", "N.s/m", "Rigid-road contact damping").min(0.0),
+    Variable::calc_real("z0", "m", "Static sinkage").display("mm"),
+    Variable::calc_real("k_soil", "N/m", "Linearised contact stiffness at static equilibrium"),
+    Variable::calc_real("f_mode1", "Hz", "Natural frequency of the lower linearised mode").min(0.0),
+    Variable::calc_real("f_mode2", "Hz", "Natural frequency of the upper linearised mode").min(0.0),
+    Variable::calc_real("zeta_mode1", "1", "Damping ratio of the lower linearised mode"),
+    Variable::calc_real("zeta_mode2", "1", "Damping ratio of the upper linearised mode"),
+    Variable::calc_real("eig1_re", "1/s", "Real part of eigenvalue 1 of the linearised system"),
+    Variable::calc_real("eig2_re", "1/s", "Real part of eigenvalue 2 of the linearised system"),
+    Variable::calc_real("eig3_re", "1/s", "Real part of eigenvalue 3 of the linearised system"),
+    Variable::calc_real("eig4_re", "1/s", "Real part of eigenvalue 4 of the linearised system"),
+    Variable::calc_real("eig1_im", "1/s", "Imaginary part of eigenvalue 1 of the linearised system"),
+    Variable::calc_real("eig2_im", "1/s", "Imaginary part of eigenvalue 2 of the linearised system"),
+    Variable::calc_real("eig3_im", "1/s", "Imaginary part of eigenvalue 3 of the linearised system"),
+    Variable::calc_real("eig4_im", "1/s", "Imaginary part of eigenvalue 4 of the linearised system"),
+];

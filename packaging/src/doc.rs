@@ -1,0 +1,255 @@
+//! The FMU's `documentation/index.html`, generated from the variable table.
+
+use crate::svg::xml_escape as esc;
+use crate::vars::start_text;
+use lunar_rover::model_description::{self as md, BaseType};
+use std::fmt::Write;
+
+/// Facts about the build shown on the page.
+pub struct DocContext<'a> {
+    /// Inline `<svg>` of the default run.
+    pub plot_svg: &'a str,
+    /// (name, value, unit) of summary values of the default run.
+    pub summary: &'a [(String, f64, String)],
+    /// Highest GLIBC symbol version the binary needs, e.g. `GLIBC_2.34`.
+    pub max_glibc: &'a str,
+}
+
+/// The paper corrections (MODEL.md section 9), as (what the paper says, what the model does).
+pub const CORRECTIONS: [(&str, &str); 7] = [
+    (
+        "Soil moduli are given in Pa/m<sup>n-1</sup> and kPa/m<sup>n-1</sup>, and k<sub>s</sub> is treated as dimensionless.",
+        "k<sub>c</sub> = 1.4 kN/m<sup>n+1</sup> and k<sub>&phi;</sub> = 820 kN/m<sup>n+2</sup>; k<sub>s</sub> = k<sub>c</sub>/b + k<sub>&phi;</sub> has the unit N/m<sup>n+2</sup>.",
+    ),
+    (
+        "Eq. 9 swaps &sigma;<sub>1</sub> and &sigma;<sub>2</sub> between the two integration ranges; eq. 11 carries a spurious factor 2.",
+        "&sigma;<sub>1</sub> is integrated over [&theta;<sub>M</sub>, &theta;<sub>1</sub>] and &sigma;<sub>2</sub> over [&theta;<sub>2</sub>, &theta;<sub>M</sub>]; no factor 2.",
+    ),
+    (
+        "Eq. 16 misprints eq. 13 as F<sub>z</sub> = &radic;(2 r b k<sub>s</sub>) z<sup>n+1/2</sup>; taken literally the wheel sinks 0.77 m, more than its radius.",
+        "F<sub>z</sub> = F &middot; &radic;(2r) &middot; b &middot; k<sub>s</sub> &middot; z<sup>n+1/2</sup> (static sinkage 13.4 mm with the paper's law).",
+    ),
+    (
+        "Eq. 14 (rigid road) has no road input at all.",
+        "A rigid wheel on a rigid road is base-excited through the road envelope h(X) = max<sub>|&xi;|&le;r</sub>[q(X+&xi;) + &radic;(r&sup2;-&xi;&sup2;)] - r, with a stiff one-sided contact.",
+    ),
+    (
+        "Eq. 15 leaves gravity and the static load implicit, and the wheel can never leave the ground.",
+        "Gravity and the static preload are explicit; F<sub>z</sub> &ge; 0 is one-sided and the wheel flies when it lifts off (30-45 % of the time on a class E road at 10 km/h on the Moon).",
+    ),
+    (
+        "Eq. 18 (road in time) has the wrong sign, &ldquo;=&rdquo; for &ldquo;+&rdquo;, no &radic;v, and calls Gaussian white noise &ldquo;uniformly distributed&rdquo;.",
+        "q&#x2032; = -2&pi; n<sub>00</sub> v q + 2&pi; n<sub>0</sub> &radic;(G<sub>d</sub>(n<sub>0</sub>) v) w(t), discretised exactly; the default road is generated in distance (AR(1)), so it does not depend on speed or step.",
+    ),
+    (
+        "The text gives k and c in kN/m and kN/(m/s), contradicting Table 1.",
+        "Table 1 is used: k = 6260 N/m, c = 5753 N&middot;s/m.",
+    ),
+];
+
+/// Renders the whole page.
+pub fn index_html(ctx: &DocContext<'_>) -> String {
+    let mut o = String::with_capacity(64 * 1024 + ctx.plot_svg.len());
+    let de = md::default_experiment();
+    let _ = write!(
+        o,
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{id} &mdash; FMI 2.0 Co-Simulation FMU</title>
+<style>
+body {{ font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; max-width: 1000px; margin: 2em auto; padding: 0 1em; color: #222; line-height: 1.45; }}
+h1 {{ font-size: 1.7em; }} h2 {{ border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 1.8em; }}
+table {{ border-collapse: collapse; font-size: .88em; width: 100%; }}
+th, td {{ border: 1px solid #d4d4d4; padding: .25em .5em; text-align: left; vertical-align: top; }}
+th {{ background: #f0f0f0; }} tr:nth-child(even) td {{ background: #fafafa; }}
+code, pre {{ font-family: "DejaVu Sans Mono", monospace; font-size: .92em; }}
+pre {{ background: #f6f6f6; border: 1px solid #ddd; padding: .8em; overflow-x: auto; }}
+.plot svg {{ max-width: 100%; height: auto; }}
+</style>
+</head>
+<body>
+<h1>{id}</h1>
+<p>{desc}</p>
+<p>FMI 2.0 Co-Simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>, binary
+<code>binaries/linux64/{id}.so</code> (x86_64 Linux, needs only libc, libm and libgcc_s; highest
+symbol version {glibc}).</p>
+"#,
+        id = esc(md::MODEL_IDENTIFIER),
+        desc = esc(md::MODEL_DESCRIPTION_TEXT),
+        guid = esc(md::GUID),
+        glibc = esc(ctx.max_glibc),
+    );
+    o.push_str(MODEL_TEXT);
+    o.push_str("<h2>Default run</h2>\n");
+    let _ = writeln!(
+        o,
+        "<p>The DefaultExperiment ({} to {} s, communication step {} s, tolerance {}) with every \
+         parameter at its start value, run by loading this very binary through an FMI 2.0 importer:</p>",
+        de.start_time, de.stop_time, de.step_size, de.tolerance
+    );
+    let _ = writeln!(o, "<div class=\"plot\">\n{}</div>", ctx.plot_svg);
+    if !ctx.summary.is_empty() {
+        o.push_str(
+            "<table style=\"width:auto\"><tr><th>quantity</th><th>value</th><th>unit</th></tr>\n",
+        );
+        for (name, value, unit) in ctx.summary {
+            let _ = writeln!(
+                o,
+                "<tr><td><code>{}</code></td><td>{value:.5}</td><td>{}</td></tr>",
+                esc(name),
+                esc(unit)
+            );
+        }
+        o.push_str("</table>\n");
+    }
+    variables_table(&mut o);
+    enumerations_table(&mut o);
+    o.push_str("<h2>Corrections to the paper</h2>\n<p>The model starts from the paper <em>Dynamic Modeling and Vibration Analysis for the Vehicles with Rigid Wheels Based on Wheel-Terrain Interaction Mechanics</em> and corrects it as follows.</p>\n<table><tr><th>#</th><th>the paper</th><th>this model</th></tr>\n");
+    for (i, (paper, model)) in CORRECTIONS.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "<tr><td>{}</td><td>{paper}</td><td>{model}</td></tr>",
+            i + 1
+        );
+    }
+    o.push_str("</table>\n");
+    let _ = write!(o, "{}", fmpy_text());
+    o.push_str("</body>\n</html>\n");
+    o
+}
+
+const MODEL_TEXT: &str = r#"<h2>The model</h2>
+<p>A quarter car of a manned lunar rover (one corner of a 660 kg vehicle with Apollo LRV wheels):
+the sprung mass m<sub>1</sub> sits on a linear suspension (stiffness k, damping c) above the wheel
+m<sub>2</sub>, a rigid wheel of radius r and width b rolling at speed v over deformable terrain.
+Positions are absolute and positive up; the run starts at static equilibrium.</p>
+<pre>m1 y1'' = -k d - c d' + F_ext
+m2 y2'' =  k d + c d' - (m1 + m2) g + Fz        d = (y1 - y2) - d0</pre>
+<p><b>Soil contact.</b> With sinkage z = q(X) - (y2 - r) and Bekker's pressure law
+p = k<sub>s</sub> z<sup>n</sup>, k<sub>s</sub> = k<sub>c</sub>/b + k<sub>&phi;</sub>, the vertical load is
+F<sub>z</sub> = F &radic;(2r) b k<sub>s</sub> z<sup>n+1/2</sup> for z &gt; 0 and 0 otherwise: the wheel
+lifts off and flies. The load law F (parameter <code>load_law</code>) is the paper's (F = 1), Bekker's
+rigid-wheel integral, the small-angle Wong-Reece form, or the full Wong-Reece stress integral by
+Gauss-Legendre quadrature with Janosi-Hanamoto shear, which also gives drawbar pull DP and torque T
+for a wheel slip s. <code>contact_model</code> also offers a rigid wheel on a rigid road (through
+the road envelope, stiff one-sided contact) and a hysteretic soil with memory (plastic compaction,
+elastic unloading with K<sub>e</sub>, ruts that persist).</p>
+<p><b>Road.</b> ISO 8608 displacement PSD G<sub>d</sub>(n) = G<sub>d</sub>(n<sub>0</sub>)(n/n<sub>0</sub>)<sup>-w</sup>,
+classes A to H (default E, the paper's road), generated in distance (exact Ornstein-Uhlenbeck on a
+1 cm grid, counter-based random numbers keyed by the seed) so the same seed gives the same terrain
+at any speed and step; a harmonic sum, the paper's time filter (corrected) or an external input
+<code>q_ext</code> are alternatives.</p>
+<p><b>Ride metrics.</b> ISO 2631-1 W<sub>k</sub>-weighted acceleration a<sub>w</sub>, its RMS, running
+RMS and MTVV, VDV, crest factor; dynamic load coefficient, suspension working space, airborne
+fraction, sinkage statistics; natural frequencies and damping ratios of the linearised system.</p>
+"#;
+
+fn variables_table(o: &mut String) {
+    o.push_str("<h2>Variables</h2>\n<table><tr><th>name</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n");
+    for v in md::VARIABLES {
+        let ty = match v.base {
+            BaseType::Enumeration(t) => format!("Enumeration {t}"),
+            other => other.element().to_string(),
+        };
+        let unit = match (v.unit, v.display_unit) {
+            (Some(u), Some(d)) => format!("{u} (display {d})"),
+            (Some(u), None) => u.to_string(),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            o,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            esc(v.name),
+            esc(&ty),
+            v.causality.as_str(),
+            v.variability.as_str(),
+            esc(&unit),
+            esc(&start_text(v)),
+            esc(v.description)
+        );
+    }
+    o.push_str("</table>\n");
+}
+
+fn enumerations_table(o: &mut String) {
+    o.push_str(
+        "<h2>Enumerations</h2>\n<table><tr><th>type</th><th>items (value = name)</th></tr>\n",
+    );
+    for t in md::ENUM_TYPES {
+        let items: Vec<String> = t
+            .items
+            .iter()
+            .map(|i| format!("{} = <code>{}</code>", i.value, esc(i.name)))
+            .collect();
+        let _ = writeln!(
+            o,
+            "<tr><td><code>{}</code><br>{}</td><td>{}</td></tr>",
+            esc(t.name),
+            esc(t.description),
+            items.join(", ")
+        );
+    }
+    o.push_str("</table>\n");
+}
+
+fn fmpy_text() -> String {
+    let id = md::MODEL_IDENTIFIER;
+    format!(
+        r#"<h2>Using it with FMPy</h2>
+<pre>pip install fmpy
+python -m fmpy info {id}.fmu
+python -m fmpy validate {id}.fmu
+python -m fmpy simulate {id}.fmu --output-file run.csv</pre>
+<p>From Python, with parameters by name (enumerations by item value):</p>
+<pre>from fmpy import simulate_fmu
+res = simulate_fmu("{id}.fmu",
+                   start_values={{"contact_model": 2, "road_class": 5, "v": 10 / 3.6}},
+                   output=["y1", "y2", "q", "a1", "Fz", "a_w_rms"])
+print(res["a_w_rms"][-1])</pre>
+<p>Without <code>stop_time</code> and <code>output_interval</code>, FMPy takes them from the
+DefaultExperiment. Set <code>v</code>, <code>s</code>, <code>F_ext</code> and <code>q_ext</code> as inputs
+(e.g. from another FMU); <code>k</code> and <code>c</code> are tunable between steps.</p>
+"#
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn page_lists_every_variable_and_correction() {
+        let summary = vec![("a_w_rms".to_string(), 0.5, "m/s2".to_string())];
+        let html = index_html(&DocContext {
+            plot_svg: "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>",
+            summary: &summary,
+            max_glibc: "GLIBC_2.34",
+        });
+        for v in md::VARIABLES {
+            assert!(
+                html.contains(&format!("<tr><td><code>{}</code></td>", esc(v.name))),
+                "variable {} missing",
+                v.name
+            );
+        }
+        let vars_section = html
+            .split("<h2>Variables</h2>")
+            .nth(1)
+            .and_then(|s| s.split("<h2>").next())
+            .unwrap_or("");
+        assert_eq!(
+            vars_section.matches("<tr><td>").count(),
+            md::VARIABLES.len(),
+            "one row per variable"
+        );
+        for i in 1..=CORRECTIONS.len() {
+            assert!(html.contains(&format!("<tr><td>{i}</td>")));
+        }
+        assert!(
+            html.contains("simulate_fmu") && html.contains(md::GUID) && html.contains("GLIBC_2.34")
+        );
+        assert!(html.contains("<svg"));
+    }
+}

@@ -1,0 +1,162 @@
+//! Writing the .fmu archive: fixed layout, forward slashes, no `./` prefix, deflate.
+
+use std::fs::File;
+use std::io::Write;
+use std::path::Path;
+
+/// One file of the archive: its entry name and its bytes.
+pub struct Entry {
+    /// Entry name inside the archive, e.g. `binaries/linux64/X.so`.
+    pub name: String,
+    /// File contents.
+    pub data: Vec<u8>,
+}
+
+/// Checks that an entry name follows the FMI packaging rules: relative, forward slashes only,
+/// no `./` or `..` component, not empty.
+pub fn check_entry_name(name: &str) -> Result<(), String> {
+    if name.is_empty() {
+        return Err("empty entry name".into());
+    }
+    if name.starts_with('/') || name.contains('\\') {
+        return Err(format!(
+            "entry name {name:?} must be relative with forward slashes"
+        ));
+    }
+    if name
+        .split('/')
+        .any(|c| c.is_empty() || c == "." || c == "..")
+    {
+        return Err(format!(
+            "entry name {name:?} has an empty, '.' or '..' component"
+        ));
+    }
+    Ok(())
+}
+
+/// The entries of an FMU: `modelDescription.xml` at the root, the binary under
+/// `binaries/linux64/<model_identifier>.so`, `documentation/index.html`.
+pub fn fmu_entries(
+    model_identifier: &str,
+    model_description_xml: &str,
+    so: Vec<u8>,
+    doc_html: String,
+) -> Vec<Entry> {
+    vec![
+        Entry {
+            name: "modelDescription.xml".into(),
+            data: model_description_xml.as_bytes().to_vec(),
+        },
+        Entry {
+            name: format!("binaries/linux64/{model_identifier}.so"),
+            data: so,
+        },
+        Entry {
+            name: "documentation/index.html".into(),
+            data: doc_html.into_bytes(),
+        },
+    ]
+}
+
+/// Writes `entries` as a deflated ZIP archive to `path` (parent directories created); the
+/// archive is written to a temporary name and renamed, so a failure leaves no partial .fmu.
+pub fn write_zip(path: &Path, entries: &[Entry]) -> Result<(), String> {
+    for e in entries {
+        check_entry_name(&e.name)?;
+    }
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+    }
+    let tmp = path.with_extension("fmu.partial");
+    let file = File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let mut zw = zip::ZipWriter::new(file);
+    let base = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    for e in entries {
+        let mode = if e.name.ends_with(".so") {
+            0o755
+        } else {
+            0o644
+        };
+        let opts = base.unix_permissions(mode);
+        zw.start_file(e.name.as_str(), opts)
+            .map_err(|err| format!("cannot add {}: {err}", e.name))?;
+        zw.write_all(&e.data)
+            .map_err(|err| format!("cannot write {}: {err}", e.name))?;
+    }
+    zw.finish()
+        .map_err(|e| format!("cannot finish {}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .map_err(|e| format!("cannot rename {} to {}: {e}", tmp.display(), path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entry_names_are_checked() {
+        assert!(check_entry_name("binaries/linux64/X.so").is_ok());
+        for bad in [
+            "",
+            "./modelDescription.xml",
+            "/abs",
+            "a\\b",
+            "a//b",
+            "a/../b",
+            "dir/",
+        ] {
+            assert!(check_entry_name(bad).is_err(), "{bad:?} accepted");
+        }
+    }
+
+    #[test]
+    fn zip_layout_round_trips() {
+        let dir = std::env::temp_dir().join(format!("packaging_zip_test_{}", std::process::id()));
+        let path = dir.join("M.fmu");
+        let elf = b"\x7fELF\x02\x01\x01 fake shared object".to_vec();
+        let entries = fmu_entries(
+            "M",
+            "<fmiModelDescription/>",
+            elf.clone(),
+            "<html></html>".into(),
+        );
+        write_zip(&path, &entries).expect("write");
+        let names = crate::unpack::entry_names(&path).expect("names");
+        assert_eq!(
+            names,
+            vec![
+                "modelDescription.xml",
+                "binaries/linux64/M.so",
+                "documentation/index.html"
+            ]
+        );
+        let out = dir.join("x");
+        crate::unpack::unzip(&path, &out).expect("unzip");
+        assert_eq!(
+            std::fs::read(out.join("binaries/linux64/M.so")).expect("so"),
+            elf
+        );
+        assert_eq!(
+            std::fs::read_to_string(out.join("modelDescription.xml")).expect("md"),
+            "<fmiModelDescription/>"
+        );
+        // deflated, not stored
+        let file = File::open(&path).expect("open");
+        let mut zip = zip::ZipArchive::new(file).expect("zip");
+        for i in 0..zip.len() {
+            assert_eq!(
+                zip.by_index(i).expect("entry").compression(),
+                zip::CompressionMethod::Deflated
+            );
+        }
+        assert!(!dir.join("M.fmu.partial").exists());
+        let bad = vec![Entry {
+            name: "./x".into(),
+            data: vec![],
+        }];
+        assert!(write_zip(&dir.join("bad.fmu"), &bad).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

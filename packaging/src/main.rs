@@ -1,0 +1,478 @@
+//! `packaging`: builds the LunarRoverQuarterCar FMU (`build`, the default) and runs it through
+//! an FMI 2.0 importer exactly as a master would (`run`).
+//!
+//! ```text
+//! cargo run -p packaging                      # build target/fmu/LunarRoverQuarterCar.fmu
+//! cargo run -p packaging -- run [--stop S] [--step H] [--out DIR] [--set name=value]...
+//! ```
+
+mod doc;
+mod elf;
+mod fmu_zip;
+mod importer;
+mod mdxml;
+mod report;
+mod sim;
+mod svg;
+mod unpack;
+mod vars;
+
+use lunar_rover::model_description as md;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+/// Names of the summary values printed by `run` and shown in the documentation.
+const SUMMARY: [&str; 7] = [
+    "a_w_rms",
+    "mtvv",
+    "vdv",
+    "airborne_fraction",
+    "z0",
+    "f_mode1",
+    "f_mode2",
+];
+
+/// Variables recorded for the CSV and the plots.
+const RECORDED: [&str; 8] = ["y1", "y2", "q", "z", "Fz", "a1", "a_w", "in_contact"];
+
+/// Where things are.
+struct Paths {
+    /// Workspace root (the directory of the root Cargo.toml).
+    workspace: PathBuf,
+    /// Cargo target directory.
+    target: PathBuf,
+}
+
+impl Paths {
+    fn discover() -> Result<Paths, String> {
+        let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let workspace = manifest
+            .parent()
+            .ok_or_else(|| format!("{} has no parent directory", manifest.display()))?
+            .to_path_buf();
+        let target = match std::env::var_os("CARGO_TARGET_DIR") {
+            Some(t) if !t.is_empty() => {
+                let t = PathBuf::from(t);
+                if t.is_absolute() {
+                    t
+                } else {
+                    std::env::current_dir()
+                        .map_err(|e| format!("no current directory: {e}"))?
+                        .join(t)
+                }
+            }
+            _ => workspace.join("target"),
+        };
+        Ok(Paths { workspace, target })
+    }
+
+    fn fmu(&self) -> PathBuf {
+        self.target
+            .join("fmu")
+            .join(format!("{}.fmu", md::MODEL_IDENTIFIER))
+    }
+}
+
+/// Options of `run`.
+struct RunOptions {
+    stop: Option<f64>,
+    step: Option<f64>,
+    out: Option<PathBuf>,
+    settings: Vec<vars::Setting>,
+}
+
+const USAGE: &str = "usage: packaging [build]
+       packaging run [--stop SECONDS] [--step SECONDS] [--out DIR] [--set name=value]...
+
+build  cargo build --release --lib -p lunar_rover, check the binary's dependencies, write
+       <target>/fmu/LunarRoverQuarterCar.fmu (model description, binary, documentation)
+run    build, unzip the FMU, run it through the FMI 2.0 importer (DefaultExperiment unless
+       --stop/--step), write DIR/default_run.csv and DIR/default_run.svg (DIR = <workspace>/out)
+       and print the ride summary; --set takes any Real/Integer/Enumeration parameter or input
+       (enumerations by item name or value), e.g. --set contact_model=rigid --set k=9000";
+
+fn parse_f64(flag: &str, v: Option<String>) -> Result<f64, String> {
+    let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
+    v.parse()
+        .map_err(|_| format!("{flag}: {v:?} is not a number"))
+}
+
+fn parse_run(mut args: impl Iterator<Item = String>) -> Result<RunOptions, String> {
+    let mut o = RunOptions {
+        stop: None,
+        step: None,
+        out: None,
+        settings: Vec::new(),
+    };
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--stop" => o.stop = Some(parse_f64("--stop", args.next())?),
+            "--step" => o.step = Some(parse_f64("--step", args.next())?),
+            "--out" => o.out = Some(PathBuf::from(args.next().ok_or("--out needs a directory")?)),
+            "--set" => o.settings.push(vars::parse_setting(
+                &args.next().ok_or("--set needs name=value")?,
+            )?),
+            other => return Err(format!("unknown option {other:?}\n{USAGE}")),
+        }
+    }
+    Ok(o)
+}
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let result = match args.next().as_deref() {
+        None | Some("build") => match args.next() {
+            None => Paths::discover().and_then(|p| build(&p).map(|_| ())),
+            Some(extra) => Err(format!("build takes no arguments, got {extra:?}\n{USAGE}")),
+        },
+        Some("run") => parse_run(args).and_then(|o| Paths::discover().and_then(|p| run(&p, &o))),
+        Some("-h" | "--help" | "help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(format!("unknown subcommand {other:?}\n{USAGE}")),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("packaging: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// What `build` produced.
+struct Built {
+    fmu: PathBuf,
+}
+
+/// Runs cargo to build the release cdylib and returns the path of the shared library.
+fn cargo_build(paths: &Paths) -> Result<PathBuf, String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    eprintln!("packaging: cargo build --release --lib -p lunar_rover");
+    let status = Command::new(&cargo)
+        .args(["build", "--release", "--lib", "-p", "lunar_rover"])
+        .current_dir(&paths.workspace)
+        .env("CARGO_TARGET_DIR", &paths.target)
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", Path::new(&cargo).display()))?;
+    if !status.success() {
+        return Err(format!(
+            "cargo build --release --lib -p lunar_rover failed ({status})"
+        ));
+    }
+    let so = paths.target.join("release").join("liblunar_rover.so");
+    if !so.is_file() {
+        return Err(format!(
+            "cargo succeeded but {} does not exist",
+            so.display()
+        ));
+    }
+    Ok(so)
+}
+
+/// Reads the ELF dynamic section; fails on any dependency beyond libc/libm/libgcc_s/ld-linux.
+fn check_binary(so: &Path) -> Result<String, String> {
+    let image = std::fs::read(so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let info = elf::read_dynamic_info(&image).map_err(|e| format!("{}: {e}", so.display()))?;
+    let bad = info.disallowed_needed();
+    if !bad.is_empty() {
+        return Err(format!(
+            "{} needs {} (found NEEDED: {}); an FMU binary may need only {}",
+            so.display(),
+            bad.join(", "),
+            info.needed.join(", "),
+            elf::ALLOWED_NEEDED.join(", ")
+        ));
+    }
+    let max = info.max_glibc().unwrap_or_else(|| "none".into());
+    let culprits = info.symbols_needing(&max).join(", ");
+    println!(
+        "binary {}: NEEDED {}; highest GLIBC symbol version {max} (needed by: {culprits})",
+        so.display(),
+        info.needed.join(", ")
+    );
+    Ok(max)
+}
+
+/// Resolves the recorded channels from the variable table.
+fn channels() -> Result<Vec<sim::Channel>, String> {
+    RECORDED
+        .iter()
+        .map(|n| {
+            let r = vars::resolve(n)?;
+            Ok(match r.var.base.kind() {
+                md::BaseKind::Boolean => sim::Channel::Boolean(n.to_string(), r.vr),
+                md::BaseKind::Real => sim::Channel::Real(n.to_string(), r.vr),
+                other => {
+                    return Err(format!(
+                        "{n} is {other:?}; only Real and Boolean are recorded"
+                    ));
+                }
+            })
+        })
+        .collect()
+}
+
+/// Resolves the summary variables (all Real).
+fn summary_vrs() -> Result<Vec<(String, u32)>, String> {
+    SUMMARY
+        .iter()
+        .map(|n| vars::resolve_real(n).map(|r| (n.to_string(), r.vr)))
+        .collect()
+}
+
+/// The unit of a variable from the table ("" if none).
+fn unit_of(name: &str) -> String {
+    vars::resolve(name)
+        .ok()
+        .and_then(|r| r.var.unit)
+        .unwrap_or("")
+        .to_string()
+}
+
+fn default_experiment() -> sim::Experiment {
+    let de = md::default_experiment();
+    sim::Experiment {
+        start: de.start_time,
+        stop: de.stop_time,
+        step: de.step_size,
+        tolerance: Some(de.tolerance),
+    }
+}
+
+/// `build`: compile, check, document (with a default run through the importer), package.
+fn build(paths: &Paths) -> Result<Built, String> {
+    let so = cargo_build(paths)?;
+    let max_glibc = check_binary(&so)?;
+    let so_bytes = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+
+    // Default run for the documentation, through the importer, on the binary just built.
+    let lib = importer::FmuLibrary::load(&so)?;
+    let resources = sim::file_uri(&paths.target.join("fmu").join("resources"));
+    let out = sim::simulate(
+        &lib,
+        md::GUID,
+        &resources,
+        &default_experiment(),
+        &[],
+        &channels()?,
+        &summary_vrs()?,
+    )
+    .map_err(|e| format!("default run for the documentation failed: {e}"))?;
+    drop(lib);
+    let fig = report::doc_figure(
+        &out.trajectory,
+        &format!(
+            "{}: DefaultExperiment with default parameters",
+            md::MODEL_IDENTIFIER
+        ),
+    )?;
+    let plot = svg::render_svg(&fig)?;
+    let summary: Vec<(String, f64, String)> = out
+        .summary
+        .iter()
+        .map(|(n, v)| (n.clone(), *v, unit_of(n)))
+        .collect();
+    let html = doc::index_html(&doc::DocContext {
+        plot_svg: &plot,
+        summary: &summary,
+        max_glibc: &max_glibc,
+    });
+
+    let fmu = paths.fmu();
+    let entries = fmu_zip::fmu_entries(
+        md::MODEL_IDENTIFIER,
+        md::MODEL_DESCRIPTION_XML,
+        so_bytes,
+        html,
+    );
+    fmu_zip::write_zip(&fmu, &entries)?;
+    let written = unpack::entry_names(&fmu)?;
+    let expected: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
+    if written != expected {
+        return Err(format!(
+            "{} holds {written:?}, expected {expected:?}",
+            fmu.display()
+        ));
+    }
+    println!("fmu: {}", fmu.display());
+    Ok(Built { fmu })
+}
+
+/// Removes a directory tree when dropped.
+struct TempDir(PathBuf);
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// `run`: build, unzip, load as an importer would, simulate, write CSV and SVG, print summary.
+fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
+    let built = build(paths)?;
+    let tmp = TempDir(std::env::temp_dir().join(format!("lunar_rover_fmu_{}", std::process::id())));
+    let _ = std::fs::remove_dir_all(&tmp.0);
+    unpack::unzip(&built.fmu, &tmp.0)?;
+
+    // As an importer: everything from the unzipped archive.
+    let md_path = tmp.0.join("modelDescription.xml");
+    let xml = std::fs::read_to_string(&md_path)
+        .map_err(|e| format!("cannot read {}: {e}", md_path.display()))?;
+    let guid = mdxml::first_attr(&xml, "fmiModelDescription", "guid")
+        .ok_or("modelDescription.xml has no guid")?;
+    let id = mdxml::first_attr(&xml, "CoSimulation", "modelIdentifier")
+        .ok_or("modelDescription.xml has no CoSimulation modelIdentifier")?;
+    let xml_vars = mdxml::scalar_variables(&xml)?;
+    let chans = channels()?;
+    let summary = summary_vrs()?;
+    let table_names = chans
+        .iter()
+        .map(|c| match c {
+            sim::Channel::Real(n, vr) | sim::Channel::Boolean(n, vr) => (n.as_str(), *vr),
+        })
+        .chain(summary.iter().map(|(n, vr)| (n.as_str(), *vr)))
+        .chain(opts.settings.iter().map(|s| (s.name.as_str(), s.vr)));
+    for (name, vr) in table_names {
+        match xml_vars.iter().find(|v| v.name == name) {
+            Some(v) if v.vr == vr => {}
+            Some(v) => {
+                return Err(format!(
+                    "{name}: value reference {vr} in the table but {} in the FMU's XML",
+                    v.vr
+                ));
+            }
+            None => return Err(format!("{name} is not in the FMU's modelDescription.xml")),
+        }
+    }
+    let so = tmp
+        .0
+        .join("binaries")
+        .join("linux64")
+        .join(format!("{id}.so"));
+    let lib = importer::FmuLibrary::load(&so)?;
+    println!(
+        "loaded {} (fmi2GetVersion {}, types platform {})",
+        so.display(),
+        lib.get_version(),
+        lib.get_types_platform()
+    );
+    let resources = sim::file_uri(&tmp.0.join("resources"));
+
+    let mut exp = default_experiment();
+    if let Some(s) = opts.stop {
+        exp.stop = s;
+    }
+    if let Some(h) = opts.step {
+        exp.step = h;
+    }
+    let t0 = std::time::Instant::now();
+    let out = sim::simulate(
+        &lib,
+        &guid,
+        &resources,
+        &exp,
+        &opts.settings,
+        &chans,
+        &summary,
+    )?;
+    let wall = t0.elapsed().as_secs_f64();
+    drop(lib);
+
+    let out_dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| paths.workspace.join("out"));
+    std::fs::create_dir_all(&out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let csv_path = out_dir.join("default_run.csv");
+    std::fs::write(&csv_path, report::csv(&out.trajectory)?)
+        .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
+    let mut title = format!("{id}: {} to {} s, step {} s", exp.start, exp.stop, exp.step);
+    if !opts.settings.is_empty() {
+        let s: Vec<String> = opts
+            .settings
+            .iter()
+            .map(|s| match s.value {
+                vars::SetValue::Real(x) => format!("{}={x}", s.name),
+                vars::SetValue::Integer(x) => format!("{}={x}", s.name),
+            })
+            .collect();
+        title.push_str(&format!(" ({})", s.join(", ")));
+    }
+    let svg_text = svg::render_svg(&report::run_figure(&out.trajectory, &title)?)?;
+    let svg_path = out_dir.join("default_run.svg");
+    std::fs::write(
+        &svg_path,
+        format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{svg_text}"),
+    )
+    .map_err(|e| format!("cannot write {}: {e}", svg_path.display()))?;
+
+    println!(
+        "ran {} steps ({} to {} s, h = {} s) in {wall:.2} s wall time",
+        out.trajectory.time.len() - 1,
+        exp.start,
+        exp.stop,
+        exp.step
+    );
+    for r in out
+        .logs
+        .iter()
+        .filter(|r| !matches!(r.status, importer::Status::Ok))
+    {
+        println!("FMU log [{}] {}: {}", r.status, r.category, r.message);
+    }
+    println!("summary:");
+    for (name, v) in &out.summary {
+        println!("  {name:<18} = {v:>12.6} {}", unit_of(name));
+    }
+    println!("fmu: {}", built.fmu.display());
+    println!("csv: {}", csv_path.display());
+    println!("svg: {}", svg_path.display());
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_options_parse() {
+        let args = [
+            "--stop",
+            "2",
+            "--step",
+            "0.01",
+            "--out",
+            "/tmp/x",
+            "--set",
+            "k=7000",
+            "--set",
+            "road_class=A",
+        ];
+        let o = parse_run(args.iter().map(|s| s.to_string())).expect("parse");
+        assert_eq!(o.stop, Some(2.0));
+        assert_eq!(o.step, Some(0.01));
+        assert_eq!(o.out.as_deref(), Some(Path::new("/tmp/x")));
+        assert_eq!(o.settings.len(), 2);
+        assert_eq!(o.settings[1].value, vars::SetValue::Integer(1));
+        assert!(parse_run(["--stop"].iter().map(|s| s.to_string())).is_err());
+        assert!(parse_run(["--bogus"].iter().map(|s| s.to_string())).is_err());
+        assert!(parse_run(["--stop", "x"].iter().map(|s| s.to_string())).is_err());
+    }
+
+    #[test]
+    fn recorded_and_summary_variables_resolve() {
+        let c = channels().expect("channels");
+        assert_eq!(c.len(), RECORDED.len());
+        assert!(matches!(c.last(), Some(sim::Channel::Boolean(n, _)) if n == "in_contact"));
+        assert_eq!(summary_vrs().expect("summary").len(), SUMMARY.len());
+        for col in report::CSV_COLUMNS {
+            assert!(
+                RECORDED.contains(&col),
+                "{col} is in the CSV but not recorded"
+            );
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! End to end: `packaging run` builds the FMU, runs it through the importer and writes the CSV
+//! and SVG; the archive and the outputs are checked here from the outside.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn target_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(t) if !t.is_empty() => PathBuf::from(t),
+        _ => Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("..")
+            .join("target"),
+    }
+}
+
+/// Runs `packaging run --stop 2 --out DIR` once and returns DIR.
+fn run_once() -> PathBuf {
+    let out = std::env::temp_dir().join(format!("packaging_e2e_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let res = Command::new(env!("CARGO_BIN_EXE_packaging"))
+        .args(["run", "--stop", "2", "--set", "road_class=D", "--out"])
+        .arg(&out)
+        .output()
+        .expect("spawn packaging");
+    let stdout = String::from_utf8_lossy(&res.stdout).into_owned();
+    assert!(
+        res.status.success(),
+        "packaging run failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    for key in [
+        "a_w_rms",
+        "mtvv",
+        "vdv",
+        "airborne_fraction",
+        "z0",
+        "f_mode1",
+        "f_mode2",
+        "csv:",
+        "svg:",
+    ] {
+        assert!(stdout.contains(key), "summary lacks {key}:\n{stdout}");
+    }
+    out
+}
+
+#[test]
+fn packaging_run_produces_fmu_csv_and_svg() {
+    let out = run_once();
+    let id = lunar_rover::model_description::MODEL_IDENTIFIER;
+
+    // The archive: exact entry names, no ./, modelDescription at the root, the .so is an ELF.
+    let fmu = target_dir().join("fmu").join(format!("{id}.fmu"));
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).expect("open fmu")).expect("zip");
+    let mut names: Vec<String> = zip
+        .file_names_raw()
+        .map(|n| String::from_utf8_lossy(n).into_owned())
+        .collect();
+    names.sort();
+    let so_name = format!("binaries/linux64/{id}.so");
+    assert_eq!(
+        names,
+        vec![
+            so_name.clone(),
+            "documentation/index.html".to_string(),
+            "modelDescription.xml".to_string()
+        ]
+    );
+    let mut read = |name: &str| {
+        let mut e = zip.by_name(name).expect(name);
+        assert_eq!(
+            e.compression(),
+            zip::CompressionMethod::Deflated,
+            "{name} not deflated"
+        );
+        let mut v = Vec::new();
+        std::io::Read::read_to_end(&mut e, &mut v).expect("read entry");
+        v
+    };
+    let xml = read("modelDescription.xml");
+    assert_eq!(
+        xml,
+        lunar_rover::model_description::MODEL_DESCRIPTION_XML.as_bytes()
+    );
+    let so = read(&so_name);
+    assert_eq!(&so[..4], b"\x7fELF", "binary is not an ELF");
+    assert_eq!(so[4], 2, "binary is not ELF64");
+    let html = String::from_utf8(read("documentation/index.html")).expect("utf-8 html");
+    assert!(html.contains("<svg") && html.contains("Corrections to the paper"));
+    assert_eq!(
+        html.matches("<polyline").count(),
+        5,
+        "doc plot: y1, y2, q, a1, Fz"
+    );
+
+    // The CSV: header, 2 s at 1 ms = 2001 rows, time column exact, in_contact 0/1.
+    let csv = std::fs::read_to_string(out.join("default_run.csv")).expect("csv");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("time,y1,y2,q,z,Fz,a1,a_w,in_contact"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+        .collect();
+    assert_eq!(rows.len(), 2001);
+    assert!(
+        rows.iter()
+            .all(|r| r.len() == 9 && r.iter().all(|x| x.is_finite()))
+    );
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[2000][0], 2.0);
+    assert!(rows.iter().all(|r| r[8] == 0.0 || r[8] == 1.0));
+    // static start: y1 - y2 stays bounded and the wheel touches the ground at t = 0
+    assert_eq!(rows[0][8], 1.0, "wheel not in contact at the static start");
+
+    // The SVG: well formed enough, two panels, five series.
+    let svg = std::fs::read_to_string(out.join("default_run.svg")).expect("svg");
+    assert!(svg.starts_with("<?xml") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<polyline").count(), 5);
+    assert_eq!(svg.matches("class=\"panel\"").count(), 2);
+    for label in [
+        "y1 sprung mass",
+        "y2 wheel centre",
+        "q road height",
+        "a1 sprung mass",
+        "a_w Wk-weighted",
+    ] {
+        assert!(
+            svg.contains(&format!("data-label=\"{label}\"")),
+            "svg lacks {label}"
+        );
+    }
+    assert_eq!(
+        svg.matches('<').count() - svg.matches("</").count() - svg.matches("/>").count() - 1,
+        svg.matches("</").count(),
+        "unbalanced tags in the SVG"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -1,0 +1,210 @@
+//! The three contact models between the wheel and the ground, behind one evaluation:
+//! given the wheel's state and the terrain, the one-sided vertical force `Fz >= 0`.
+
+pub mod hysteretic;
+
+use crate::params::{ContactModel, Params};
+use crate::terrain::{Terrain, TimeGrid};
+use crate::terramechanics::WheelSoil;
+use hysteretic::HystereticSoil;
+
+/// Nodes of the hysteretic soil kept behind the wheel (its rut memory), m.
+pub const RUT_MEMORY_BEHIND: f64 = 20.0;
+/// Nodes of the hysteretic soil kept ahead of the wheel, m.
+pub const RUT_MEMORY_AHEAD: f64 = 2.0;
+
+/// The contact law in use, with its precomputed constants and (for the hysteretic soil) memory.
+#[derive(Clone, Debug)]
+pub enum Contact {
+    /// Rigid wheel on a rigid road: penalty stiffness kt N/m and damping ct N*s/m.
+    Rigid {
+        /// Contact stiffness, N/m.
+        kt: f64,
+        /// Contact damping, N*s/m.
+        ct: f64,
+    },
+    /// Point contact on elastic soil (the paper's model, any load law).
+    Soil {
+        /// The wheel-soil load law.
+        wheel: WheelSoil,
+        /// Soil damping, N*s/m.
+        c_s: f64,
+    },
+    /// The 1-D soil node grid with plastic memory.
+    Hysteretic {
+        /// The node grid.
+        soil: HystereticSoil,
+        /// Soil damping, N*s/m.
+        c_s: f64,
+    },
+}
+
+/// The wheel's kinematic state as the contact sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelState {
+    /// Distance travelled, m.
+    pub x: f64,
+    /// Wheel-centre height, m.
+    pub y2: f64,
+    /// Wheel-centre vertical velocity, m/s.
+    pub v2: f64,
+    /// Forward speed, m/s.
+    pub v: f64,
+    /// Slip, dimensionless.
+    pub s: f64,
+    /// Time, s.
+    pub t: f64,
+}
+
+/// The result of one contact evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForce {
+    /// Vertical force on the wheel, N (never negative).
+    pub fz: f64,
+    /// Penetration of the rim below the (undeformed) ground, m; negative when airborne.
+    pub sinkage: f64,
+    /// Height of the ground used, m.
+    pub ground: f64,
+    /// Compaction / motion resistance, N.
+    pub resistance: f64,
+}
+
+impl ContactForce {
+    /// True when the wheel carries load.
+    pub fn in_contact(&self) -> bool {
+        self.fz > 0.0
+    }
+}
+
+impl Contact {
+    /// Builds the contact law of `params`.
+    pub fn new(params: &Params) -> Contact {
+        match params.contact_model {
+            ContactModel::Rigid => Contact::Rigid {
+                kt: params.kt,
+                ct: params.ct(),
+            },
+            ContactModel::Soil => Contact::Soil {
+                wheel: wheel_soil(params),
+                c_s: params.c_s,
+            },
+            ContactModel::SoilHysteretic => {
+                let soil = params.soil();
+                Contact::Hysteretic {
+                    soil: HystereticSoil::new(
+                        params.dx_soil,
+                        params.ks(),
+                        soil.n,
+                        params.b,
+                        params.k_e,
+                    ),
+                    c_s: params.c_s,
+                }
+            }
+        }
+    }
+
+    /// The vertical force for wheel radius `r` m in state `w` on `terrain`. Pure with respect to
+    /// the soil memory (it is committed by `commit` only at accepted steps).
+    #[inline]
+    pub fn force(
+        &self,
+        r: f64,
+        w: &WheelState,
+        terrain: &mut Terrain,
+        grid: &TimeGrid,
+    ) -> ContactForce {
+        match self {
+            Contact::Rigid { kt, ct } => {
+                let g = terrain.rigid_surface(w.x, w.v, w.t, grid);
+                let delta = g.height - (w.y2 - r);
+                let fz = if delta > 0.0 {
+                    (kt * delta + ct * (g.rate - w.v2)).max(0.0)
+                } else {
+                    0.0
+                };
+                ContactForce {
+                    fz,
+                    sinkage: delta,
+                    ground: g.height,
+                    resistance: 0.0,
+                }
+            }
+            Contact::Soil { wheel, c_s } => {
+                let g = terrain.ground(w.x, w.v, w.t, grid);
+                let z = g.height - (w.y2 - r);
+                let fz = if z > 0.0 {
+                    (wheel.vertical_load(z, w.s) + c_s * (g.rate - w.v2)).max(0.0)
+                } else {
+                    0.0
+                };
+                ContactForce {
+                    fz,
+                    sinkage: z,
+                    ground: g.height,
+                    resistance: if z > 0.0 {
+                        wheel.compaction_resistance(z)
+                    } else {
+                        0.0
+                    },
+                }
+            }
+            Contact::Hysteretic { soil, c_s } => {
+                let offset = terrain.offset(w.t, grid);
+                let f = soil.forces(w.x, w.y2, r, offset);
+                let g = terrain.ground(w.x, w.v, w.t, grid);
+                let fz = if f.vertical_load > 0.0 {
+                    (f.vertical_load + c_s * (g.rate - w.v2)).max(0.0)
+                } else {
+                    0.0
+                };
+                ContactForce {
+                    fz,
+                    sinkage: f.max_sinkage,
+                    ground: g.height,
+                    resistance: f.resistance,
+                }
+            }
+        }
+    }
+
+    /// Makes sure the hysteretic soil has nodes under the wheel for a step that may move it from
+    /// `x` by up to `reach` m either way (no-op for the other models).
+    pub fn prepare(&mut self, r: f64, x: f64, reach: f64, terrain: &mut Terrain) {
+        if let Contact::Hysteretic { soil, .. } = self {
+            let margin = reach.abs() + 0.05;
+            soil.ensure_nodes(x - r - margin, x + r + margin, &mut |xi| {
+                terrain.surface(xi)
+            });
+        }
+    }
+
+    /// Commits the soil memory at an accepted step end (no-op for the elastic models).
+    pub fn commit(&mut self, r: f64, w: &WheelState, terrain: &Terrain, grid: &TimeGrid) {
+        if let Contact::Hysteretic { soil, .. } = self {
+            let offset = terrain.offset(w.t, grid);
+            soil.commit(w.x, w.y2, r, offset);
+            soil.trim(w.x, RUT_MEMORY_BEHIND, RUT_MEMORY_AHEAD);
+        }
+    }
+
+    /// The wheel-soil law of the point contact, if that is the model in use.
+    pub fn wheel_soil(&self) -> Option<&WheelSoil> {
+        match self {
+            Contact::Soil { wheel, .. } => Some(wheel),
+            _ => None,
+        }
+    }
+}
+
+/// The point-contact wheel-soil law of `params`.
+pub fn wheel_soil(params: &Params) -> WheelSoil {
+    WheelSoil::new(
+        params.r,
+        params.b,
+        params.soil(),
+        params.c1,
+        params.c2,
+        params.load_law,
+    )
+}

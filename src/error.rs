@@ -1,0 +1,66 @@
+//! Error values of the physics core: parameter validation and time stepping.
+
+use std::fmt;
+
+/// A parameter or input outside its allowed range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// Name of the parameter as it appears in the FMU (e.g. `m1`).
+    pub name: &'static str,
+    /// The offending value, in the parameter's SI unit.
+    pub value: f64,
+    /// The allowed range, written as a condition (e.g. `m1 > 0`).
+    pub allowed: String,
+}
+
+impl ParamError {
+    /// Builds an error for `name` = `value` with the allowed range `allowed`.
+    pub fn new(name: &'static str, value: f64, allowed: impl Into<String>) -> Self {
+        ParamError {
+            name,
+            value,
+            allowed: allowed.into(),
+        }
+    }
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} = {} is out of range (allowed: {})",
+            self.name, self.value, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Why the physics core could not set up or advance the simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    /// A parameter or input is invalid.
+    Param(ParamError),
+    /// The static equilibrium could not be found (e.g. the soil cannot carry the load).
+    Equilibrium(String),
+    /// The step could not be taken (bad step size, non-finite state); the model is unchanged.
+    Step(String),
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Param(e) => write!(f, "{e}"),
+            SimError::Equilibrium(m) => write!(f, "static equilibrium: {m}"),
+            SimError::Step(m) => write!(f, "step: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl From<ParamError> for SimError {
+    fn from(e: ParamError) -> Self {
+        SimError::Param(e)
+    }
+}

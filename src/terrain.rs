@@ -1,0 +1,283 @@
+//! The terrain seen by the wheel: one of the road generators of `road`, behind one interface that
+//! answers "what is the undeformed ground height here and now, and how fast does it change".
+//!
+//! Distance-domain roads (`Ar1`, `Harmonic`) are functions of the distance X only, so they do not
+//! depend on speed or on any step. Time-domain roads (`TimeFilter`, `External`) give one height at
+//! the wheel for the current time: the profile ahead of the wheel is unknown, so the contact models
+//! treat the ground under the wheel as level at that height (the rigid envelope degenerates to the
+//! raw height, the hysteretic node grid is shifted vertically by it).
+
+use crate::params::{Params, RoadMethod};
+use crate::road::{Ar1Road, HarmonicRoad, Profile, TimeFilterRoad, WheelEnvelope};
+
+/// Number of harmonic bands of the `Harmonic` road.
+pub const HARMONIC_BANDS: usize = 1000;
+
+/// Half-width of the central difference used for profile slopes, as a fraction of the road grid.
+const SLOPE_FRACTION: f64 = 1e-3;
+
+/// A distance-domain road profile.
+#[derive(Clone, Debug)]
+pub enum ProfileRoad {
+    /// Ornstein-Uhlenbeck profile on a grid.
+    Ar1(Ar1Road),
+    /// Random-phase harmonic sum.
+    Harmonic(HarmonicRoad),
+}
+
+impl Profile for ProfileRoad {
+    fn height(&mut self, x: f64) -> f64 {
+        match self {
+            ProfileRoad::Ar1(r) => r.height(x),
+            ProfileRoad::Harmonic(r) => r.height(x),
+        }
+    }
+}
+
+/// The time-filter road (the paper's eq. 18) advanced on the integrator's fixed time grid and
+/// interpolated linearly in time inside each grid interval, so that it depends on `h_max` but
+/// not on how a master slices the communication steps.
+#[derive(Clone, Debug)]
+pub struct TimeFilterTrack {
+    /// The filter state at the end of the prepared interval.
+    pub road: TimeFilterRoad,
+    /// Index of the prepared grid interval [t0 + k*h, t0 + (k+1)*h].
+    pub interval: i64,
+    /// Height at the start of the prepared interval, m.
+    pub q_start: f64,
+    /// Height at the end of the prepared interval, m.
+    pub q_end: f64,
+}
+
+/// The ground height source.
+// One per simulation and never moved in the hot path: the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+pub enum Terrain {
+    /// A distance-domain profile, with the rigid wheel's envelope where the contact needs it.
+    Profile {
+        /// The raw profile q(X).
+        road: ProfileRoad,
+        /// Envelope of the rigid wheel (rigid contact only).
+        envelope: Option<WheelEnvelope>,
+        /// Grid spacing of the profile, m (sets the slope difference).
+        dx: f64,
+    },
+    /// The time-filter road.
+    TimeFilter(TimeFilterTrack),
+    /// Height from the `q_ext` input, held over the communication step, m.
+    External(f64),
+}
+
+/// Ground height under the wheel and its rate of change.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GroundSample {
+    /// Height, m.
+    pub height: f64,
+    /// Time derivative of the height seen by the moving wheel, m/s.
+    pub rate: f64,
+}
+
+impl Terrain {
+    /// Builds the terrain of `params`; `q_ext` is the initial external height, m.
+    pub fn new(params: &Params, q_ext: f64, with_envelope: bool) -> Terrain {
+        let spectrum = params.road_spectrum();
+        let seed = params.seed as i64 as u64;
+        let profile = |road: ProfileRoad| Terrain::Profile {
+            road,
+            envelope: with_envelope.then(|| WheelEnvelope::new(params.r, params.dx_road)),
+            dx: params.dx_road,
+        };
+        match params.road_method {
+            RoadMethod::Ar1 => profile(ProfileRoad::Ar1(Ar1Road::new(
+                spectrum,
+                params.dx_road,
+                seed,
+            ))),
+            RoadMethod::Harmonic => profile(ProfileRoad::Harmonic(HarmonicRoad::new(
+                spectrum,
+                seed,
+                HARMONIC_BANDS,
+                params.dx_road,
+            ))),
+            RoadMethod::TimeFilter => {
+                let road = TimeFilterRoad::new(spectrum, seed);
+                let q = road.height();
+                Terrain::TimeFilter(TimeFilterTrack {
+                    road,
+                    interval: -1,
+                    q_start: q,
+                    q_end: q,
+                })
+            }
+            RoadMethod::External => Terrain::External(q_ext),
+        }
+    }
+
+    /// True for the roads given in distance (the profile ahead of the wheel is known).
+    pub fn is_profile(&self) -> bool {
+        matches!(self, Terrain::Profile { .. })
+    }
+
+    /// Raw undeformed height at distance `x` m (profile roads), for the soil node grid; 0 for the
+    /// time-domain roads, whose height enters as a vertical offset (see `offset`).
+    pub fn surface(&mut self, x: f64) -> f64 {
+        match self {
+            Terrain::Profile { road, .. } => road.height(x),
+            _ => 0.0,
+        }
+    }
+
+    /// Vertical offset of the whole surface at time `t` (time-domain roads), m; 0 for profiles.
+    pub fn offset(&self, t: f64, grid: &TimeGrid) -> f64 {
+        match self {
+            Terrain::Profile { .. } => 0.0,
+            Terrain::TimeFilter(tf) => tf.at(t, grid).height,
+            Terrain::External(q) => *q,
+        }
+    }
+
+    /// The undeformed ground under the wheel centre at distance `x`, time `t`, speed `v`.
+    pub fn ground(&mut self, x: f64, v: f64, t: f64, grid: &TimeGrid) -> GroundSample {
+        match self {
+            Terrain::Profile { road, dx, .. } => profile_sample(road, x, v, *dx),
+            Terrain::TimeFilter(tf) => tf.at(t, grid),
+            Terrain::External(q) => GroundSample {
+                height: *q,
+                rate: 0.0,
+            },
+        }
+    }
+
+    /// The surface a rigid wheel follows: the envelope of the profile (MODEL.md 3.1), or the raw
+    /// height for the time-domain roads.
+    pub fn rigid_surface(&mut self, x: f64, v: f64, t: f64, grid: &TimeGrid) -> GroundSample {
+        match self {
+            Terrain::Profile {
+                road,
+                envelope: Some(env),
+                dx,
+            } => {
+                let e = (*dx * SLOPE_FRACTION).max(1e-9);
+                let hp = env.height(road, x + e);
+                let hm = env.height(road, x - e);
+                GroundSample {
+                    height: env.height(road, x),
+                    rate: (hp - hm) / (2.0 * e) * v,
+                }
+            }
+            _ => self.ground(x, v, t, grid),
+        }
+    }
+
+    /// Prepares the time-filter interval containing `t` at speed `v` (no-op for other roads).
+    /// Intervals must be entered in order; the integrator calls this at each step start.
+    pub fn prepare(&mut self, t: f64, v: f64, grid: &TimeGrid) {
+        if let Terrain::TimeFilter(tf) = self {
+            let k = grid.interval_of(t);
+            while tf.interval < k {
+                tf.q_start = tf.q_end;
+                tf.road.advance(grid.h, v);
+                tf.q_end = tf.road.height();
+                tf.interval += 1;
+            }
+        }
+    }
+
+    /// The next distance beyond `x` m (moving forward) at which the ground's slope may jump: the
+    /// next node of a piecewise-linear profile (AR(1) road, rigid envelope). None for smooth or
+    /// time-domain roads. Steps end there so that RK4 keeps its order on a C0 road.
+    pub fn next_breakpoint(&self, x: f64) -> Option<f64> {
+        match self {
+            Terrain::Profile {
+                road: ProfileRoad::Ar1(_),
+                dx,
+                ..
+            }
+            | Terrain::Profile {
+                envelope: Some(_),
+                dx,
+                ..
+            } => {
+                let s = x / dx;
+                let mut next = s.floor() + 1.0;
+                if (next - s) < 1e-9 {
+                    next += 1.0;
+                }
+                Some(next * dx)
+            }
+            _ => None,
+        }
+    }
+
+    /// Sets the external height (road method `External`), m.
+    pub fn set_external(&mut self, q: f64) {
+        if let Terrain::External(h) = self {
+            *h = q;
+        }
+    }
+}
+
+fn profile_sample(road: &mut ProfileRoad, x: f64, v: f64, dx: f64) -> GroundSample {
+    let (h, slope) = match road {
+        ProfileRoad::Ar1(r) => r.height_and_slope(x),
+        ProfileRoad::Harmonic(r) => {
+            let e = (dx * SLOPE_FRACTION).max(1e-9);
+            let h = r.height(x);
+            (h, (r.height(x + e) - r.height(x - e)) / (2.0 * e))
+        }
+    };
+    GroundSample {
+        height: h,
+        rate: slope * v,
+    }
+}
+
+impl TimeFilterTrack {
+    /// Linear interpolation inside the prepared interval.
+    fn at(&self, t: f64, grid: &TimeGrid) -> GroundSample {
+        if self.interval < 0 {
+            return GroundSample {
+                height: self.q_end,
+                rate: 0.0,
+            };
+        }
+        let t0 = grid.time(self.interval);
+        let frac = ((t - t0) / grid.h).clamp(0.0, 1.0);
+        GroundSample {
+            height: self.q_start + frac * (self.q_end - self.q_start),
+            rate: (self.q_end - self.q_start) / grid.h,
+        }
+    }
+}
+
+/// The integrator's fixed time grid t_k = t0 + k*h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeGrid {
+    /// Start time, s.
+    pub t0: f64,
+    /// Grid step (the maximum internal step), s.
+    pub h: f64,
+}
+
+impl TimeGrid {
+    /// Relative tolerance (of h) within which a time counts as lying on a grid point.
+    pub const SNAP: f64 = 1e-6;
+
+    /// Time of grid point k, s.
+    pub fn time(&self, k: i64) -> f64 {
+        self.t0 + k as f64 * self.h
+    }
+
+    /// Index of the grid interval [t_k, t_k+1) containing t (a time within SNAP of a grid point
+    /// belongs to the interval starting there).
+    pub fn interval_of(&self, t: f64) -> i64 {
+        let u = (t - self.t0) / self.h;
+        let k = u.round();
+        if (u - k).abs() < Self::SNAP {
+            k as i64
+        } else {
+            u.floor() as i64
+        }
+    }
+}

@@ -1,0 +1,165 @@
+//! Load laws of the lumped soil model and their load factors `F` (MODEL.md section 2):
+//! `Fz = F * sqrt(2r) * b * ks * z^(n + 1/2)`.
+
+use super::quadrature::{UNIT_NODES, UNIT_WEIGHTS};
+
+/// Which vertical load law the wheel-soil contact uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoadLaw {
+    /// The paper's eq. 13 exactly, `F = 1`.
+    Paper,
+    /// Bekker's rigid-wheel law, `F = integral_0^1 (1-u^2)^n du` (2/3 for n = 1).
+    Bekker,
+    /// Small-angle closed form of the Wong-Reece integral,
+    /// `F = [integral_c^1 (1-u^2)^n du] / (1-c)`, `c = c1 + c2*|s|`.
+    WongReece,
+    /// The Wong-Reece stress integral (eq. 8, shear included) by quadrature.
+    WongReeceQuadrature,
+}
+
+impl LoadLaw {
+    /// Every load law, in declaration order.
+    pub const ALL: [LoadLaw; 4] = [
+        LoadLaw::Paper,
+        LoadLaw::Bekker,
+        LoadLaw::WongReece,
+        LoadLaw::WongReeceQuadrature,
+    ];
+
+    /// Snake-case name, as in MODEL.md: `paper`, `bekker`, `wong_reece`, `wong_reece_quadrature`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadLaw::Paper => "paper",
+            LoadLaw::Bekker => "bekker",
+            LoadLaw::WongReece => "wong_reece",
+            LoadLaw::WongReeceQuadrature => "wong_reece_quadrature",
+        }
+    }
+
+    /// The load law called `name` (as returned by [`LoadLaw::name`]); the error lists the names.
+    pub fn from_name(name: &str) -> Result<LoadLaw, String> {
+        LoadLaw::ALL
+            .iter()
+            .copied()
+            .find(|l| l.name() == name)
+            .ok_or_else(|| {
+                format!(
+                    "load_law \"{name}\" unknown, allowed: paper, bekker, wong_reece, \
+                     wong_reece_quadrature"
+                )
+            })
+    }
+}
+
+/// Mean of `(1-u^2)^n` over [c, 1], i.e. `[integral_c^1 (1-u^2)^n du] / (1-c)`, dimensionless.
+///
+/// The substitution `1 - u = (1-c) v^4` turns the endpoint singularity of `(1-u)^n` (for n < 1)
+/// into the smooth factor `v^(4n+3)`, integrated by the 16-point Gauss-Legendre rule. Returns 0
+/// for `c >= 1` (the limit) and uses the closed form `(1-c)(2+c)/3` for `n == 1`.
+fn mean_power(n: f64, c: f64) -> f64 {
+    if c >= 1.0 {
+        return 0.0;
+    }
+    if n == 1.0 {
+        return (1.0 - c) * (2.0 + c) / 3.0;
+    }
+    let a = 1.0 - c;
+    let mut sum = 0.0;
+    for (&v, &w) in UNIT_NODES.iter().zip(UNIT_WEIGHTS.iter()) {
+        let v2 = v * v;
+        let v4 = v2 * v2;
+        let one_minus_u = a * v4;
+        let base = one_minus_u * (2.0 - one_minus_u);
+        sum += w * base.powf(n) * 4.0 * v2 * v;
+    }
+    sum
+}
+
+/// Bekker load factor `F = integral_0^1 (1-u^2)^n du` for sinkage exponent n, dimensionless
+/// (2/3 for n = 1, pi/4 for n = 1/2).
+pub fn bekker_load_factor(n: f64) -> f64 {
+    mean_power(n, 0.0)
+}
+
+/// Wong-Reece closed-form load factor `F = [integral_c^1 (1-u^2)^n du] / (1-c)` for sinkage
+/// exponent n and `c = c1 + c2*|s|` (0 <= c < 1), dimensionless; `(1-c)(2+c)/3` for n = 1.
+pub fn wong_reece_load_factor(n: f64, c: f64) -> f64 {
+    mean_power(n, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Independent reference: u = sin(t) turns the integral into integral cos^(2n+1)(t) dt over
+    /// [asin c, pi/2]; composite Simpson with many panels.
+    fn reference(n: f64, c: f64) -> f64 {
+        let a = c.asin();
+        let b = std::f64::consts::FRAC_PI_2;
+        let m = 200_000;
+        let h = (b - a) / m as f64;
+        let f = |t: f64| t.cos().max(0.0).powf(2.0 * n + 1.0);
+        let mut s = f(a) + f(b);
+        for i in 1..m {
+            let t = a + h * i as f64;
+            s += if i % 2 == 1 { 4.0 } else { 2.0 } * f(t);
+        }
+        s * h / 3.0 / (1.0 - c)
+    }
+
+    #[test]
+    fn n_one_closed_forms() {
+        assert!((bekker_load_factor(1.0) - 2.0 / 3.0).abs() < 1e-15);
+        let c = 0.43;
+        let f = wong_reece_load_factor(1.0, c);
+        assert!((f - 0.57 * 2.43 / 3.0).abs() < 1e-15, "{f}");
+        // The quadrature path (n slightly off 1) agrees with the closed form.
+        let near = wong_reece_load_factor(1.0 + 1e-12, c);
+        assert!((near - f).abs() < 1e-10, "{near} vs {f}");
+        let near_b = bekker_load_factor(1.0 - 1e-12);
+        assert!((near_b - 2.0 / 3.0).abs() < 1e-10, "{near_b}");
+        assert!((reference(1.0, c) - f).abs() < 1e-10);
+    }
+
+    #[test]
+    fn general_n_matches_high_resolution_reference() {
+        // Exact for n = 1/2: integral_c^1 sqrt(1-u^2) du = pi/4 - (c sqrt(1-c^2) + asin c)/2.
+        for c in [0.0f64, 0.43, 0.75] {
+            let exact = (std::f64::consts::FRAC_PI_4 - 0.5 * (c * (1.0 - c * c).sqrt() + c.asin()))
+                / (1.0 - c);
+            let f = wong_reece_load_factor(0.5, c);
+            assert!((f - exact).abs() < 1e-12, "n=0.5 c={c}: {f} vs {exact}");
+        }
+        for n in [0.5, 0.7, 0.79, 1.1, 1.6, 2.0] {
+            for c in [0.0, 0.43, 0.75, 0.95] {
+                let f = wong_reece_load_factor(n, c);
+                let r = reference(n, c);
+                assert!((f / r - 1.0).abs() < 1e-9, "n={n} c={c}: {f} vs {r}");
+            }
+        }
+        assert!((bekker_load_factor(0.5) - std::f64::consts::FRAC_PI_4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn factor_limits_and_monotonicity() {
+        assert_eq!(wong_reece_load_factor(0.79, 1.0), 0.0);
+        // Softer exponent, larger factor; larger c (front-shifted maximum stress), smaller factor.
+        assert!(bekker_load_factor(0.5) > bekker_load_factor(1.0));
+        assert!(bekker_load_factor(1.0) > bekker_load_factor(1.6));
+        let mut last = f64::INFINITY;
+        for i in 0..20 {
+            let f = wong_reece_load_factor(1.6, i as f64 * 0.05);
+            assert!(f < last && f > 0.0);
+            last = f;
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for law in LoadLaw::ALL {
+            assert_eq!(LoadLaw::from_name(law.name()), Ok(law));
+        }
+        assert_eq!(LoadLaw::from_name("wong_reece"), Ok(LoadLaw::WongReece));
+        assert!(LoadLaw::from_name("Paper").unwrap_err().contains("Paper"));
+    }
+}

@@ -1,0 +1,676 @@
+//! [`WheelSoil`]: a rigid wheel (radius r, width b) on a soil with one load law. This is what the
+//! integrator's right-hand side calls: every constant is precomputed in [`WheelSoil::new`] and the
+//! closed-form laws cost one `powf` (none for n = 1) per call, without allocation.
+
+use std::cell::Cell;
+
+use super::load_law::{LoadLaw, bekker_load_factor, wong_reece_load_factor};
+use super::sinkage::solve_increasing;
+use super::soil::{Soil, sinkage_modulus};
+use super::wong_reece::{StressParams, WongReeceForces, stress_integral};
+
+/// Relative finite-difference step of the quadrature law's stiffness, dimensionless.
+const FD_STEP: f64 = 1e-4;
+
+/// A rigid wheel on a deformable soil with a load law and the Wong-Reece coefficients c1, c2.
+///
+/// For sinkage z > r (deeper than the axle, outside the model) the quadrature law is continued
+/// linearly with its slope at z = r, so the load stays finite and non-decreasing; the power laws
+/// are used as they are (finite and increasing for every z).
+///
+/// The type caches the Wong-Reece load factor of the last |slip| seen (a `Cell`), so it is `Send`
+/// but not `Sync`: give each thread its own copy (`clone`).
+#[derive(Clone, Debug)]
+pub struct WheelSoil {
+    r: f64,
+    b: f64,
+    soil: Soil,
+    c1: f64,
+    c2: f64,
+    law: LoadLaw,
+    /// ks = kc/b + kphi, N/m^(n+2)
+    ks: f64,
+    n_is_one: bool,
+    /// n + 1/2
+    exponent: f64,
+    /// sqrt(2r)*b*ks, N/m^(n+1/2)
+    geometric: f64,
+    /// Bekker load factor for this n
+    bekker_f: f64,
+    /// F*sqrt(2r)*b*ks for the slip-independent laws (Paper, Bekker), N/m^(n+1/2)
+    power_coef: f64,
+    stress: StressParams,
+    /// [|slip| of the last Wong-Reece factor computed, that factor]
+    wr_cache: Cell<[f64; 2]>,
+}
+
+impl WheelSoil {
+    /// A wheel of radius r (m) and width b (m) on `soil`, with Wong-Reece coefficients c1, c2
+    /// (thetaM = (c1 + c2*|s|)*theta1, dimensionless) and load law `law`. Does not validate (see
+    /// [`WheelSoil::try_new`]); never panics, out-of-range parameters give meaningless numbers.
+    pub fn new(r: f64, b: f64, soil: Soil, c1: f64, c2: f64, law: LoadLaw) -> Self {
+        let ks = sinkage_modulus(soil.kc, soil.kphi, b);
+        let n = soil.n;
+        let geometric = (2.0 * r).sqrt() * b * ks;
+        let bekker_f = bekker_load_factor(n);
+        let power_coef = match law {
+            LoadLaw::Paper => geometric,
+            _ => bekker_f * geometric,
+        };
+        let wr0 = wong_reece_load_factor(n, c1);
+        WheelSoil {
+            r,
+            b,
+            soil,
+            c1,
+            c2,
+            law,
+            ks,
+            n_is_one: n == 1.0,
+            exponent: n + 0.5,
+            geometric,
+            bekker_f,
+            power_coef,
+            stress: StressParams {
+                r,
+                b,
+                n,
+                ks_rn: ks * r.powf(n),
+                cohesion: soil.cohesion,
+                tan_phi: soil.phi.tan(),
+                shear_modulus: soil.shear_modulus,
+                c1,
+                c2,
+            },
+            wr_cache: Cell::new([0.0, wr0]),
+        }
+    }
+
+    /// As [`WheelSoil::new`], after checking r > 0, b > 0 (m), the soil ranges
+    /// ([`Soil::validate`]), ks > 0, c1 >= 0 and 0 <= c1 + c2 < 1, all finite; the error names the
+    /// parameter, its value and the allowed range.
+    pub fn try_new(
+        r: f64,
+        b: f64,
+        soil: Soil,
+        c1: f64,
+        c2: f64,
+        law: LoadLaw,
+    ) -> Result<Self, String> {
+        for (name, value) in [("r", r), ("b", b), ("c1", c1), ("c2", c2)] {
+            if !value.is_finite() {
+                return Err(format!("{name} = {value} must be finite"));
+            }
+        }
+        if r <= 0.0 {
+            return Err(format!(
+                "wheel radius r = {r} m out of range, allowed r > 0"
+            ));
+        }
+        if b <= 0.0 {
+            return Err(format!("wheel width b = {b} m out of range, allowed b > 0"));
+        }
+        soil.validate()?;
+        let ks = sinkage_modulus(soil.kc, soil.kphi, b);
+        if !(ks > 0.0 && ks.is_finite()) {
+            return Err(format!(
+                "sinkage modulus ks = kc/b + kphi = {ks} N/m^(n+2) out of range, allowed ks > 0"
+            ));
+        }
+        if !(0.0..1.0).contains(&c1) {
+            return Err(format!("c1 = {c1} out of range, allowed 0 <= c1 < 1"));
+        }
+        if !(0.0..1.0).contains(&(c1 + c2)) {
+            return Err(format!(
+                "c1 + c2 = {} out of range, allowed 0 <= c1 + c2 < 1",
+                c1 + c2
+            ));
+        }
+        Ok(WheelSoil::new(r, b, soil, c1, c2, law))
+    }
+
+    /// Wheel radius r, m
+    pub fn r(&self) -> f64 {
+        self.r
+    }
+
+    /// Wheel width b, m
+    pub fn b(&self) -> f64 {
+        self.b
+    }
+
+    /// The soil.
+    pub fn soil(&self) -> Soil {
+        self.soil
+    }
+
+    /// Wong-Reece coefficient c1, dimensionless
+    pub fn c1(&self) -> f64 {
+        self.c1
+    }
+
+    /// Wong-Reece coefficient c2, dimensionless
+    pub fn c2(&self) -> f64 {
+        self.c2
+    }
+
+    /// The load law.
+    pub fn law(&self) -> LoadLaw {
+        self.law
+    }
+
+    /// Equivalent sinkage modulus ks = kc/b + kphi, N/m^(n+2)
+    pub fn ks(&self) -> f64 {
+        self.ks
+    }
+
+    /// Wong-Reece closed-form factor for slip s (|s| clamped to 1), cached for the last |s|.
+    fn wong_reece_factor(&self, slip: f64) -> f64 {
+        let a = slip.abs().min(1.0);
+        let c = self.c1 + self.c2 * a;
+        if self.n_is_one {
+            return if c < 1.0 {
+                (1.0 - c) * (2.0 + c) / 3.0
+            } else {
+                0.0
+            };
+        }
+        let [cached_a, cached_f] = self.wr_cache.get();
+        if cached_a == a {
+            return cached_f;
+        }
+        let f = wong_reece_load_factor(self.soil.n, c);
+        self.wr_cache.set([a, f]);
+        f
+    }
+
+    /// Load factor F of the closed-form laws for slip s, dimensionless: Paper 1, Bekker
+    /// `integral_0^1 (1-u^2)^n du`, WongReece `[integral_c^1 (1-u^2)^n du]/(1-c)`,
+    /// `c = c1 + c2*|s|`; for WongReeceQuadrature the WongReece closed form (used only as a
+    /// starting guess).
+    pub fn load_factor(&self, slip: f64) -> f64 {
+        match self.law {
+            LoadLaw::Paper => 1.0,
+            LoadLaw::Bekker => self.bekker_f,
+            LoadLaw::WongReece | LoadLaw::WongReeceQuadrature => self.wong_reece_factor(slip),
+        }
+    }
+
+    /// z^(n + 1/2) for z > 0.
+    fn z_pow(&self, z: f64) -> f64 {
+        if self.n_is_one {
+            z * z.sqrt()
+        } else {
+            z.powf(self.exponent)
+        }
+    }
+
+    /// Coefficient A of the closed form Fz = A*z^(n+1/2) for slip s, N/m^(n+1/2).
+    fn closed_form_coef(&self, slip: f64) -> f64 {
+        match self.law {
+            LoadLaw::Paper | LoadLaw::Bekker => self.power_coef,
+            LoadLaw::WongReece | LoadLaw::WongReeceQuadrature => {
+                self.geometric * self.wong_reece_factor(slip)
+            }
+        }
+    }
+
+    /// Stress-integral vertical load for 0 < z <= r, N.
+    fn integral_load(&self, z: f64, slip: f64, shear: bool) -> f64 {
+        stress_integral(&self.stress, z, slip, shear).vertical_load
+    }
+
+    /// Stress-integral vertical load at z = r (N) and its left slope there (N/m, >= 0), by a
+    /// second-order backward difference: the linear continuation used for z > r.
+    fn integral_at_radius(&self, slip: f64, shear: bool) -> (f64, f64) {
+        let r = self.r;
+        let h = FD_STEP * r;
+        let f0 = self.integral_load(r, slip, shear);
+        let f1 = self.integral_load(r - h, slip, shear);
+        let f2 = self.integral_load(r - 2.0 * h, slip, shear);
+        (f0, ((3.0 * f0 - 4.0 * f1 + f2) / (2.0 * h)).max(0.0))
+    }
+
+    /// Stress-integral vertical load (N) for any z > 0, continued linearly beyond z = r.
+    fn integral_load_extended(&self, z: f64, slip: f64, shear: bool) -> f64 {
+        if z <= self.r {
+            self.integral_load(z, slip, shear)
+        } else {
+            let (f_r, k_r) = self.integral_at_radius(slip, shear);
+            f_r + k_r * (z - self.r)
+        }
+    }
+
+    /// Elastic vertical load Fz(z) for sinkage z (m) and slip s, N; 0 for z <= 0. Closed form
+    /// `F*sqrt(2r)*b*ks*z^(n+1/2)`, or eq. 8 by quadrature (shear included) for
+    /// WongReeceQuadrature (continued linearly beyond z = r).
+    pub fn vertical_load(&self, z: f64, slip: f64) -> f64 {
+        if z <= 0.0 {
+            return 0.0;
+        }
+        match self.law {
+            LoadLaw::Paper | LoadLaw::Bekker => self.power_coef * self.z_pow(z),
+            LoadLaw::WongReece => self.geometric * self.wong_reece_factor(slip) * self.z_pow(z),
+            LoadLaw::WongReeceQuadrature => self.integral_load_extended(z, slip, true),
+        }
+    }
+
+    /// Vertical load from the normal stress alone (the paper's eq. 9 with sigma1/sigma2 on their
+    /// correct ranges, no shear) for sinkage z (m) and slip s, N; 0 for z <= 0, continued
+    /// linearly beyond z = r. Independent of the load law.
+    pub fn normal_vertical_load(&self, z: f64, slip: f64) -> f64 {
+        if z <= 0.0 {
+            return 0.0;
+        }
+        self.integral_load_extended(z, slip, false)
+    }
+
+    /// Fz and dFz/dz (N, N/m) at sinkage z (m) and slip s, for linearisation and Newton; (0, 0)
+    /// for z <= 0. Closed forms: dFz/dz = (n + 1/2)*Fz/z. Quadrature: central difference with
+    /// step 1e-4*z (backward, second order, next to z = r).
+    pub fn vertical_load_and_stiffness(&self, z: f64, slip: f64) -> (f64, f64) {
+        if z <= 0.0 {
+            return (0.0, 0.0);
+        }
+        if self.law != LoadLaw::WongReeceQuadrature {
+            let f = self.vertical_load(z, slip);
+            return (f, self.exponent * f / z);
+        }
+        if z > self.r {
+            let (f_r, k_r) = self.integral_at_radius(slip, true);
+            return (f_r + k_r * (z - self.r), k_r);
+        }
+        let h = FD_STEP * z;
+        let f = self.integral_load(z, slip, true);
+        let k = if z + h <= self.r {
+            let up = self.integral_load(z + h, slip, true);
+            let down = self.integral_load(z - h, slip, true);
+            (up - down) / (2.0 * h)
+        } else {
+            let f1 = self.integral_load(z - h, slip, true);
+            let f2 = self.integral_load(z - 2.0 * h, slip, true);
+            (3.0 * f - 4.0 * f1 + f2) / (2.0 * h)
+        };
+        (f, k)
+    }
+
+    /// Compaction (motion) resistance `Rc = b*ks*z^(n+1)/(n+1)` for sinkage z (m), N; 0 for z <= 0.
+    pub fn compaction_resistance(&self, z: f64) -> f64 {
+        if z <= 0.0 {
+            return 0.0;
+        }
+        let n1 = self.soil.n + 1.0;
+        let zn1 = if self.n_is_one { z * z } else { z.powf(n1) };
+        self.b * self.ks * zn1 / n1
+    }
+
+    /// Full Wong-Reece stress integral (MODEL.md 2.1, 16-point Gauss-Legendre per region) for
+    /// sinkage z (m) and slip s (clamped to [-1, 1]), independent of the load law. Zero for
+    /// z <= 0. For z > r the drawbar pull and torque are those at z = r and the vertical load is
+    /// continued linearly (finite, non-decreasing).
+    pub fn wong_reece_forces(&self, z: f64, slip: f64) -> WongReeceForces {
+        if z <= 0.0 {
+            return WongReeceForces::ZERO;
+        }
+        if z <= self.r {
+            return stress_integral(&self.stress, z, slip, true);
+        }
+        let at_r = stress_integral(&self.stress, self.r, slip, true);
+        WongReeceForces {
+            vertical_load: self.integral_load_extended(z, slip, true),
+            ..at_r
+        }
+    }
+
+    /// Static sinkage z0 (m) with Fz(z0) = weight (N) at slip s: closed form
+    /// `(W/A)^(1/(n+1/2))` for the power laws, safeguarded Newton on [0, r] otherwise. Errors
+    /// for a negative or non-finite weight, slip outside [-1, 1], or a weight not carried before
+    /// the sinkage reaches the wheel radius r.
+    pub fn static_sinkage(&self, weight: f64, slip: f64) -> Result<f64, String> {
+        if !(weight.is_finite() && weight >= 0.0) {
+            return Err(format!(
+                "wheel load weight = {weight} N out of range, allowed finite weight >= 0"
+            ));
+        }
+        if !(-1.0..=1.0).contains(&slip) {
+            return Err(format!(
+                "slip s = {slip} out of range, allowed -1 <= s <= 1"
+            ));
+        }
+        if weight == 0.0 {
+            return Ok(0.0);
+        }
+        let coef = self.closed_form_coef(slip);
+        let closed = (weight / coef).powf(1.0 / self.exponent);
+        let r = self.r;
+        if self.law != LoadLaw::WongReeceQuadrature {
+            if !(closed.is_finite() && closed > 0.0) {
+                return Err(format!(
+                    "load law {} gives no static sinkage for weight {weight} N \
+                     (load coefficient {coef} N/m^(n+1/2))",
+                    self.law.name()
+                ));
+            }
+            if closed >= r {
+                return Err(format!(
+                    "weight {weight} N not carried before the sinkage reaches the wheel radius \
+                     r = {r} m (load law {}: z0 = {closed} m)",
+                    self.law.name()
+                ));
+            }
+            return Ok(closed);
+        }
+        let f_r = self.integral_load(r, slip, true);
+        if f_r.is_nan() || f_r < weight {
+            return Err(format!(
+                "weight {weight} N not carried before the sinkage reaches the wheel radius \
+                 r = {r} m (load law {}: Fz(r) = {f_r} N)",
+                self.law.name()
+            ));
+        }
+        solve_increasing(
+            |z| self.vertical_load_and_stiffness(z, slip),
+            weight,
+            0.0,
+            r,
+            closed,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::soil::SoilPreset;
+    use super::*;
+
+    const W_MOON: f64 = 165.0 * 1.62;
+    const W_EARTH: f64 = 165.0 * 9.81;
+
+    fn rover(law: LoadLaw) -> WheelSoil {
+        let soil = SoilPreset::LunarNominal.soil(0.0178);
+        WheelSoil::try_new(0.41, 0.23, soil, 0.43, 0.32, law).unwrap()
+    }
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a / b - 1.0).abs()
+    }
+
+    #[test]
+    fn ks_and_quarter_load() {
+        assert!((W_MOON - 267.3).abs() < 1e-9);
+        assert!((rover(LoadLaw::Paper).ks() - 826_087.0).abs() < 0.5);
+    }
+
+    #[test]
+    fn static_sinkage_table_1() {
+        let cases = [
+            (LoadLaw::Paper, 13.41),
+            (LoadLaw::Bekker, 17.58),
+            (LoadLaw::WongReece, 22.46),
+        ];
+        for (law, mm) in cases {
+            let w = rover(law);
+            let z0 = w.static_sinkage(W_MOON, 0.0).unwrap();
+            assert!((z0 * 1e3 - mm).abs() < 0.05, "{law:?}: {} mm", z0 * 1e3);
+            assert!(rel(w.vertical_load(z0, 0.0), W_MOON) < 1e-12);
+        }
+        let earth = rover(LoadLaw::Paper).static_sinkage(W_EARTH, 0.0).unwrap();
+        assert!((earth * 1e3 - 44.6).abs() < 0.05, "{} mm", earth * 1e3);
+        // Quadrature: 22.50 mm, 0.04 mm deeper than the closed form.
+        let q = rover(LoadLaw::WongReeceQuadrature);
+        let zq = q.static_sinkage(W_MOON, 0.0).unwrap();
+        assert!((zq * 1e3 - 22.50).abs() < 0.01, "{} mm", zq * 1e3);
+        assert!(rel(q.vertical_load(zq, 0.0), W_MOON) < 1e-10);
+    }
+
+    #[test]
+    fn vertical_load_table_section_7() {
+        let table = [
+            (LoadLaw::Paper, [60.8, 172.1, 486.6]),
+            (LoadLaw::Bekker, [40.6, 114.7, 324.4]),
+            (LoadLaw::WongReece, [28.1, 79.4, 224.7]),
+        ];
+        let zs = [0.005, 0.01, 0.02];
+        for (law, values) in table {
+            let w = rover(law);
+            for (z, v) in zs.iter().zip(values) {
+                let f = w.vertical_load(*z, 0.0);
+                assert!(rel(f, v) < 0.005, "{law:?} z={z}: {f} vs {v}");
+            }
+        }
+        // The table's quadrature column is the normal stress alone (eq. 9 corrected) ...
+        let q = rover(LoadLaw::WongReeceQuadrature);
+        let quad = [28.0, 78.9, 221.8];
+        for (z, v) in zs.iter().zip(quad) {
+            let f = q.normal_vertical_load(*z, 0.0);
+            assert!(rel(f, v) < 0.005, "normal only z={z}: {f} vs {v}");
+        }
+        // ... eq. 8 adds the shear's vertical component: 28.01 / 79.12 / 223.82 N, up to 0.9 %.
+        for (z, v) in zs.iter().zip(quad) {
+            let f = q.vertical_load(*z, 0.0);
+            assert!(
+                rel(f, v) < 0.01 && f > q.normal_vertical_load(*z, 0.0),
+                "z={z}: {f}"
+            );
+        }
+        let closed = rover(LoadLaw::WongReece);
+        for i in 1..=40 {
+            let z = 0.0005 * i as f64;
+            let (fq, fc) = (q.vertical_load(z, 0.0), closed.vertical_load(z, 0.0));
+            assert!(rel(fq, fc) < 0.015, "z={z}: quadrature {fq} vs closed {fc}");
+        }
+    }
+
+    #[test]
+    fn linearised_stiffness() {
+        let cases = [
+            (LoadLaw::Paper, 29_890.0),
+            (LoadLaw::Bekker, 22_811.0),
+            (LoadLaw::WongReece, 17_855.0),
+        ];
+        for (law, k_ref) in cases {
+            let w = rover(law);
+            let z0 = w.static_sinkage(W_MOON, 0.0).unwrap();
+            let (f, k) = w.vertical_load_and_stiffness(z0, 0.0);
+            assert!(rel(f, W_MOON) < 1e-12);
+            assert!(rel(k, k_ref) < 0.005, "{law:?}: {k} vs {k_ref}");
+        }
+    }
+
+    #[test]
+    fn stiffness_matches_finite_difference() {
+        for preset in [
+            SoilPreset::LunarNominal,
+            SoilPreset::ClayeySoil,
+            SoilPreset::Snow,
+        ] {
+            let soil = preset.soil(0.0178);
+            for law in LoadLaw::ALL {
+                let w = WheelSoil::new(0.41, 0.23, soil, 0.43, 0.32, law);
+                for z in [0.001, 0.01, 0.05, 0.3, 0.4099, 0.5] {
+                    for s in [-0.4, 0.0, 0.6] {
+                        let h = 1e-6 * z;
+                        let fd =
+                            (w.vertical_load(z + h, s) - w.vertical_load(z - h, s)) / (2.0 * h);
+                        let (f, k) = w.vertical_load_and_stiffness(z, s);
+                        assert_eq!(f, w.vertical_load(z, s));
+                        assert!(
+                            rel(k, fd) < 1e-5,
+                            "{preset:?} {law:?} z={z} s={s}: {k} vs fd {fd}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn drawbar_pull_and_torque_follow_slip() {
+        let w = rover(LoadLaw::WongReeceQuadrature);
+        let z = 0.015;
+        let mut last = f64::NEG_INFINITY;
+        // Rises monotonically up to s = 0.55 (43.7 N), see the module report for s > 0.55.
+        for i in 0..=11 {
+            let dp = w.wong_reece_forces(z, 0.05 * i as f64).drawbar_pull;
+            assert!(dp > last, "s={}: {dp} <= {last}", 0.05 * i as f64);
+            last = dp;
+        }
+        let brake = w.wong_reece_forces(z, -0.3);
+        let drive = w.wong_reece_forces(z, 0.3);
+        assert!(brake.drawbar_pull < 0.0 && drive.drawbar_pull > 0.0);
+        assert!(brake.torque < 0.0 && drive.torque > 0.0);
+        let full_lock = w.wong_reece_forces(z, -1.0);
+        assert!(full_lock.torque < 0.0 && full_lock.drawbar_pull < brake.drawbar_pull * 0.5);
+        assert!(full_lock.vertical_load > 0.0);
+    }
+
+    #[test]
+    fn compaction_resistance_formula() {
+        for preset in [
+            SoilPreset::LunarNominal,
+            SoilPreset::ClayeySoil,
+            SoilPreset::Snow,
+        ] {
+            let w = WheelSoil::new(0.41, 0.23, preset.soil(0.0178), 0.43, 0.32, LoadLaw::Paper);
+            let n = w.soil().n;
+            for z in [0.003, 0.02, 0.1] {
+                // Rc is the work of the pressure b*ks*z^n per unit travel: integral_0^z.
+                // u = z v^2 removes the u^n endpoint behaviour for the reference quadrature.
+                let work = super::super::quadrature::integrate(
+                    |v: f64| w.b() * w.ks() * (z * v * v).powf(n) * 2.0 * z * v,
+                    0.0,
+                    1.0,
+                );
+                let rc = w.compaction_resistance(z);
+                assert!(rel(rc, work) < 1e-6, "{preset:?} z={z}: {rc} vs {work}");
+            }
+            assert_eq!(w.compaction_resistance(0.0), 0.0);
+            assert_eq!(w.compaction_resistance(-0.01), 0.0);
+        }
+        let rc = rover(LoadLaw::Bekker).compaction_resistance(0.02);
+        assert!((rc - 0.23 * 826_087.0 * 0.0004 / 2.0).abs() < 0.01, "{rc}");
+    }
+
+    #[test]
+    fn every_preset_sinks_finitely() {
+        for preset in SoilPreset::ALL {
+            for law in LoadLaw::ALL {
+                let w =
+                    WheelSoil::try_new(0.41, 0.23, preset.soil(0.0178), 0.43, 0.32, law).unwrap();
+                for s in [0.0, 0.5] {
+                    let z0 = w.static_sinkage(W_MOON, s).unwrap();
+                    assert!(z0 > 0.0 && z0 < 0.41, "{preset:?} {law:?}: {z0}");
+                    assert!(rel(w.vertical_load(z0, s), W_MOON) < 1e-9);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn general_exponents() {
+        for n in [0.5, 1.6] {
+            let soil = Soil {
+                n,
+                ..SoilPreset::LunarNominal.soil(0.0178)
+            };
+            let closed =
+                WheelSoil::try_new(0.41, 0.23, soil, 0.43, 0.32, LoadLaw::WongReece).unwrap();
+            let quad = WheelSoil::new(0.41, 0.23, soil, 0.43, 0.32, LoadLaw::WongReeceQuadrature);
+            let bekker = WheelSoil::new(0.41, 0.23, soil, 0.43, 0.32, LoadLaw::Bekker);
+            let expect_f = wong_reece_load_factor(n, 0.43 + 0.32 * 0.2);
+            assert_eq!(closed.load_factor(0.2), expect_f);
+            assert_eq!(closed.load_factor(-0.2), expect_f);
+            assert_eq!(bekker.load_factor(0.7), bekker_load_factor(n));
+            let mut last = 0.0;
+            for i in 1..=20 {
+                let z = 0.001 * i as f64;
+                let (fc, fq) = (closed.vertical_load(z, 0.0), quad.vertical_load(z, 0.0));
+                assert!(fq > last && rel(fq, fc) < 0.03, "n={n} z={z}: {fq} vs {fc}");
+                last = fq;
+            }
+            for w in [&closed, &quad, &bekker] {
+                let z0 = w.static_sinkage(W_MOON, 0.1).unwrap();
+                assert!(z0 > 0.0 && z0 < 0.41);
+                assert!(rel(w.vertical_load(z0, 0.1), W_MOON) < 1e-10);
+            }
+        }
+    }
+
+    #[test]
+    fn slip_cache_is_transparent() {
+        let soil = SoilPreset::LeteSand.soil(0.0178);
+        let w = WheelSoil::new(0.41, 0.23, soil, 0.43, 0.32, LoadLaw::WongReece);
+        let z = 0.01;
+        let a = w.vertical_load(z, 0.3);
+        let b = w.vertical_load(z, 0.0);
+        assert!(a < b);
+        assert_eq!(w.vertical_load(z, -0.3), a);
+        assert_eq!(w.vertical_load(z, 0.0), b);
+        let fresh = WheelSoil::new(0.41, 0.23, soil, 0.43, 0.32, LoadLaw::WongReece);
+        assert_eq!(fresh.vertical_load(z, 0.3), a);
+    }
+
+    #[test]
+    fn beyond_the_radius_and_out_of_contact() {
+        let q = rover(LoadLaw::WongReeceQuadrature);
+        let r = 0.41;
+        let below = q.vertical_load(r - 1e-9, 0.0);
+        let at = q.vertical_load(r, 0.0);
+        let above = q.vertical_load(r + 1e-9, 0.0);
+        assert!(below <= at && at <= above && rel(above, below) < 1e-6);
+        let mut last = at;
+        for i in 1..=10 {
+            let f = q.vertical_load(r + 0.05 * i as f64, 0.0);
+            assert!(f.is_finite() && f > last);
+            last = f;
+        }
+        let deep = q.wong_reece_forces(0.6, 0.2);
+        assert!(deep.vertical_load.is_finite() && deep.drawbar_pull.is_finite());
+        for law in LoadLaw::ALL {
+            let w = rover(law);
+            assert_eq!(w.vertical_load(0.0, 0.1), 0.0);
+            assert_eq!(w.vertical_load(-0.1, 0.1), 0.0);
+            assert_eq!(w.vertical_load_and_stiffness(-0.1, 0.1), (0.0, 0.0));
+            assert_eq!(w.wong_reece_forces(-0.1, 0.1), WongReeceForces::ZERO);
+            assert_eq!(w.static_sinkage(0.0, 0.0), Ok(0.0));
+            let err = w.static_sinkage(1e6, 0.0).unwrap_err();
+            assert!(err.contains("radius") && err.contains(law.name()), "{err}");
+            assert!(w.static_sinkage(-1.0, 0.0).unwrap_err().contains("weight"));
+            assert!(w.static_sinkage(100.0, 1.5).unwrap_err().contains("slip"));
+        }
+    }
+
+    #[test]
+    fn try_new_rejects_out_of_range() {
+        let soil = SoilPreset::LunarNominal.soil(0.0178);
+        let law = LoadLaw::Paper;
+        let cases = [
+            (WheelSoil::try_new(0.0, 0.23, soil, 0.43, 0.32, law), "r ="),
+            (WheelSoil::try_new(0.41, -1.0, soil, 0.43, 0.32, law), "b ="),
+            (
+                WheelSoil::try_new(0.41, 0.23, soil, 0.8, 0.32, law),
+                "c1 + c2",
+            ),
+            (
+                WheelSoil::try_new(0.41, 0.23, soil, -0.1, 0.32, law),
+                "c1 =",
+            ),
+            (
+                WheelSoil::try_new(f64::NAN, 0.23, soil, 0.43, 0.32, law),
+                "r =",
+            ),
+            (
+                WheelSoil::try_new(0.41, 0.23, Soil { n: 3.0, ..soil }, 0.43, 0.32, law),
+                "n =",
+            ),
+            (
+                WheelSoil::try_new(0.41, 0.23, Soil { kc: -1e6, ..soil }, 0.43, 0.32, law),
+                "ks",
+            ),
+        ];
+        for (result, name) in cases {
+            let err = result.unwrap_err();
+            assert!(err.contains(name), "{err} should contain {name}");
+        }
+    }
+}

@@ -1,0 +1,23 @@
+//! Shared helpers of the FMU integration tests.
+//!
+//! - [`fmu`]: builds the `.fmu` once per test binary (`cargo run --release -p packaging`) and
+//!   unpacks it into a per-binary temporary directory; [`load`] gives the importer's
+//!   `FmuLibrary` of the unpacked shared library.
+//! - [`model`]: the variables, read from `lunar_rover::model_description` (value references are
+//!   never numbered by hand).
+//! - [`logcap`]: a logger of our own for raw `fmi2Instantiate` calls (NULL names, wrong GUIDs).
+//! - [`run`]: lifecycle helpers (instantiate, initialise, step, traces of named outputs).
+//! - [`reference`]: the physics core driven with the same communication steps.
+
+#![allow(dead_code)]
+
+#[path = "../../packaging/src/importer.rs"]
+pub mod importer;
+
+pub mod fmu;
+pub mod logcap;
+pub mod model;
+pub mod reference;
+pub mod run;
+
+pub use fmu::{fmu_dir, fmu_path, load, resource_uri, so_path};
