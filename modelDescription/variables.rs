@@ -237,16 +237,28 @@ pub const VARIABLES: &[Variable] = &[
     Variable::calc_real("ct", "N.s/m", "Rigid-road contact damping").min(0.0),
     Variable::calc_real("z0", "m", "Static sinkage").display("mm"),
     Variable::calc_real("k_soil", "N/m", "Linearised contact stiffness at static equilibrium"),
-    Variable::calc_real("f_mode1", "Hz", "Natural frequency of the lower linearised mode").min(0.0),
-    Variable::calc_real("f_mode2", "Hz", "Natural frequency of the upper linearised mode").min(0.0),
-    Variable::calc_real("zeta_mode1", "1", "Damping ratio of the lower linearised mode"),
-    Variable::calc_real("zeta_mode2", "1", "Damping ratio of the upper linearised mode"),
-    Variable::calc_real("eig1_re", "1/s", "Real part of eigenvalue 1 of the linearised system"),
-    Variable::calc_real("eig2_re", "1/s", "Real part of eigenvalue 2 of the linearised system"),
-    Variable::calc_real("eig3_re", "1/s", "Real part of eigenvalue 3 of the linearised system"),
-    Variable::calc_real("eig4_re", "1/s", "Real part of eigenvalue 4 of the linearised system"),
-    Variable::calc_real("eig1_im", "1/s", "Imaginary part of eigenvalue 1 of the linearised system"),
-    Variable::calc_real("eig2_im", "1/s", "Imaginary part of eigenvalue 2 of the linearised system"),
-    Variable::calc_real("eig3_im", "1/s", "Imaginary part of eigenvalue 3 of the linearised system"),
-    Variable::calc_real("eig4_im", "1/s", "Imaginary part of eigenvalue 4 of the linearised system"),
+    Variable::calc_real("f_mode1", "Hz", "Natural frequency of the lower linearised mode").min(0.0)
+        .tunable(),
+    Variable::calc_real("f_mode2", "Hz", "Natural frequency of the upper linearised mode").min(0.0)
+        .tunable(),
+    Variable::calc_real("zeta_mode1", "1", "Damping ratio of the lower linearised mode")
+        .tunable(),
+    Variable::calc_real("zeta_mode2", "1", "Damping ratio of the upper linearised mode")
+        .tunable(),
+    Variable::calc_real("eig1_re", "1/s", "Real part of eigenvalue 1 of the linearised system")
+        .tunable(),
+    Variable::calc_real("eig2_re", "1/s", "Real part of eigenvalue 2 of the linearised system")
+        .tunable(),
+    Variable::calc_real("eig3_re", "1/s", "Real part of eigenvalue 3 of the linearised system")
+        .tunable(),
+    Variable::calc_real("eig4_re", "1/s", "Real part of eigenvalue 4 of the linearised system")
+        .tunable(),
+    Variable::calc_real("eig1_im", "1/s", "Imaginary part of eigenvalue 1 of the linearised system")
+        .tunable(),
+    Variable::calc_real("eig2_im", "1/s", "Imaginary part of eigenvalue 2 of the linearised system")
+        .tunable(),
+    Variable::calc_real("eig3_im", "1/s", "Imaginary part of eigenvalue 3 of the linearised system")
+        .tunable(),
+    Variable::calc_real("eig4_im", "1/s", "Imaginary part of eigenvalue 4 of the linearised system")
+        .tunable(),
 ];

@@ -18,6 +18,8 @@ pub mod outputs;
 pub mod params;
 pub mod road;
 pub mod simulation;
+#[cfg(test)]
+mod simulation_tests;
 pub mod terrain;
 pub mod terramechanics;
 

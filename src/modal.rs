@@ -46,7 +46,7 @@ pub fn quarter_car_matrix(m1: f64, m2: f64, k: f64, c: f64, kt: f64, ct: f64) ->
 
 /// Sort eigenvalues by magnitude, ties (conjugate pairs) by imaginary part, negative first.
 fn sort_by_magnitude(v: &mut [Complex<f64>]) {
-    v.sort_by(|a, b| a.norm().total_cmp(&b.norm()).then(a.im.total_cmp(&b.im)));
+    v.sort_by(|a, b| a.norm_sqr().sqrt().total_cmp(&b.norm_sqr().sqrt()).then(a.im.total_cmp(&b.im)));
 }
 
 /// Eigenvalues of the 4x4 state matrix `a`, 1/s (complex), sorted by magnitude (conjugates
@@ -83,7 +83,7 @@ fn real_pair_mode(l1: f64, l2: f64) -> Mode {
 
 /// Mode of a complex eigenvalue `l` (1/s): `f = |l|/2pi`, `zeta = -Re(l)/|l|`.
 fn complex_mode(l: Complex<f64>) -> Mode {
-    let omega = l.norm();
+    let omega = l.norm_sqr().sqrt();
     Mode {
         frequency: omega / (2.0 * PI),
         damping_ratio: -l.re / omega,
@@ -96,7 +96,7 @@ fn complex_mode(l: Complex<f64>) -> Mode {
 /// together, as overdamped modes (`omega_n = sqrt(l1 l2)`, `zeta = -(l1 + l2)/(2 omega_n)`).
 /// Returned sorted by frequency.
 pub fn modes(eigs: &[Complex<f64>; 4]) -> [Mode; 2] {
-    let is_real = |l: &Complex<f64>| l.im.abs() <= REAL_TOLERANCE * l.norm();
+    let is_real = |l: &Complex<f64>| l.im.abs() <= REAL_TOLERANCE * l.norm_sqr().sqrt();
     let upper = eigs.iter().filter(|l| !is_real(l) && l.im > 0.0).count();
     let lower = eigs.iter().filter(|l| !is_real(l) && l.im < 0.0).count();
     // A real matrix has conjugate pairs; if the input is not paired, treat everything as real.
@@ -178,7 +178,7 @@ mod tests {
         // The poles are the roots of m1 s^2 + c s + k.
         for p in poles {
             let r = M1 * p * p + C * p + K;
-            assert!(r.norm() < 1e-9 * K, "residual {r}");
+            assert!(r.norm_sqr().sqrt() < 1e-9 * K, "residual {r}");
         }
         // Underdamped case: complex conjugate pair with the same mode.
         let (mode, poles) = one_dof(M1, K, 500.0);

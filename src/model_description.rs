@@ -399,7 +399,16 @@ mod tests {
                 }
                 Some("calculatedParameter") => {
                     assert_eq!(sv.attr("initial"), Some("calculated"), "{name}");
-                    assert_eq!(sv.attr("variability"), Some("fixed"), "{name}");
+                    // The modal results depend on the tunable k and c and are recomputed with them.
+                    let expected = if name.starts_with("f_mode")
+                        || name.starts_with("zeta_mode")
+                        || name.starts_with("eig")
+                    {
+                        "tunable"
+                    } else {
+                        "fixed"
+                    };
+                    assert_eq!(sv.attr("variability"), Some(expected), "{name}");
                     assert!(!has_start, "calculatedParameter {name} has start");
                 }
                 Some("parameter") => {

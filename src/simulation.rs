@@ -68,6 +68,22 @@ pub struct Simulation {
     statics: Statics,
 }
 
+/// The static analysis: modes of the quarter car linearised with contact stiffness `k_soil` N/m
+/// and damping `c_soil` N*s/m at static sinkage `z0` m.
+fn linearise(params: &Params, z0: f64, k_soil: f64, c_soil: f64) -> Result<Statics, SimError> {
+    let a = modal::quarter_car_matrix(params.m1, params.m2, params.k, params.c, k_soil, c_soil);
+    let eigs = modal::eigenvalues(&a).ok_or_else(|| {
+        SimError::Equilibrium("the linearised system has no finite eigenvalues".into())
+    })?;
+    Ok(Statics {
+        z0,
+        k_soil,
+        c_soil,
+        eigenvalues: eigs.map(|e| (e.re, e.im)),
+        modes: modal::modes(&eigs),
+    })
+}
+
 impl Simulation {
     /// A simulation of `params` with the default inputs, starting at t = 0 s.
     pub fn new(params: &Params) -> Result<Simulation, SimError> {
@@ -143,17 +159,7 @@ impl Simulation {
                 (y2, z0, (f1 - f0) / dz, *c_s)
             }
         };
-        let a = modal::quarter_car_matrix(params.m1, params.m2, params.k, params.c, k_soil, c_soil);
-        let eigs = modal::eigenvalues(&a).ok_or_else(|| {
-            SimError::Equilibrium("the linearised system has no finite eigenvalues".into())
-        })?;
-        let statics = Statics {
-            z0,
-            k_soil,
-            c_soil,
-            eigenvalues: eigs.map(|e| (e.re, e.im)),
-            modes: modal::modes(&eigs),
-        };
+        let statics = linearise(params, z0, k_soil, c_soil)?;
         let mut x = [0.0; NS];
         x[dynamics::Y2] = y2;
         x[dynamics::Y1] = y2 + d_static;
@@ -219,6 +225,8 @@ impl Simulation {
         p.k = k;
         p.c = c;
         p.validate()?;
+        let st = self.statics;
+        self.statics = linearise(&p, st.z0, st.k_soil, st.c_soil)?;
         self.params = p;
         self.coef.k = k;
         self.coef.c = c;

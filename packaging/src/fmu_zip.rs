@@ -59,7 +59,8 @@ pub fn fmu_entries(
 }
 
 /// Writes `entries` as a deflated ZIP archive to `path` (parent directories created); the
-/// archive is written to a temporary name and renamed, so a failure leaves no partial .fmu.
+/// archive is written to a per-process temporary name and renamed, so neither a failure nor a
+/// concurrent build leaves a partial .fmu.
 pub fn write_zip(path: &Path, entries: &[Entry]) -> Result<(), String> {
     for e in entries {
         check_entry_name(&e.name)?;
@@ -68,7 +69,7 @@ pub fn write_zip(path: &Path, entries: &[Entry]) -> Result<(), String> {
         std::fs::create_dir_all(parent)
             .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
     }
-    let tmp = path.with_extension("fmu.partial");
+    let tmp = path.with_extension(format!("fmu.partial.{}", std::process::id()));
     let file = File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
     let mut zw = zip::ZipWriter::new(file);
     let base = zip::write::SimpleFileOptions::default()
@@ -151,7 +152,12 @@ mod tests {
                 zip::CompressionMethod::Deflated
             );
         }
-        assert!(!dir.join("M.fmu.partial").exists());
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .expect("list")
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().contains("partial"))
+            .collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
         let bad = vec![Entry {
             name: "./x".into(),
             data: vec![],

@@ -928,8 +928,15 @@ impl<'a> Instance<'a> {
         Status::from_raw(unsafe { (self.f().fmi2Reset)(self.component) })
     }
 
-    /// `fmi2FreeInstance` now (Drop does nothing afterwards).
-    pub fn free_instance(&mut self) {
+    /// `fmi2FreeInstance` now, returning the log records emitted up to and during the call
+    /// (consumes the instance, so it cannot be used after being freed).
+    pub fn free_instance(mut self) -> Vec<LogRecord> {
+        self.free_component();
+        self.sink.take()
+    }
+
+    /// Frees the component once.
+    fn free_component(&mut self) {
         if !self.freed {
             self.freed = true;
             // SAFETY: valid component, freed exactly once.
@@ -1216,7 +1223,7 @@ impl<'a> Instance<'a> {
 
 impl Drop for Instance<'_> {
     fn drop(&mut self) {
-        self.free_instance();
+        self.free_component();
         // `callbacks` and `sink` drop after this, once the FMU no longer references them.
     }
 }

@@ -394,10 +394,7 @@ fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
         let s: Vec<String> = opts
             .settings
             .iter()
-            .map(|s| match s.value {
-                vars::SetValue::Real(x) => format!("{}={x}", s.name),
-                vars::SetValue::Integer(x) => format!("{}={x}", s.name),
-            })
+            .map(|s| format!("{}={}", s.name, s.value))
             .collect();
         title.push_str(&format!(" ({})", s.join(", ")));
     }

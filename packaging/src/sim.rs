@@ -110,7 +110,7 @@ fn apply(inst: &mut Instance<'_>, settings: &[Setting], inputs: bool) -> Result<
             SetValue::Integer(x) => inst.set_integer(&[s.vr], &[x]),
         };
         st.check()
-            .map_err(|e| fail(inst, &format!("setting {} = {:?}", s.name, s.value), e))?;
+            .map_err(|e| fail(inst, &format!("setting {} = {}", s.name, s.value), e))?;
     }
     Ok(())
 }

@@ -174,7 +174,7 @@ pub fn render_svg(fig: &Figure) -> Result<String, String> {
         }
     }
     let (x0, x1) = (fig.x[0], fig.x[n - 1]);
-    if !(x1 > x0) {
+    if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
         return Err(format!(
             "figure {:?}: x must increase (from {x0} to {x1})",
             fig.title
@@ -369,7 +369,7 @@ pub(crate) mod tests {
                             .next()
                             .ok_or("empty tag")?
                             .to_string();
-                        if body.matches('"').count() % 2 != 0 {
+                        if !body.matches('"').count().is_multiple_of(2) {
                             return Err(format!("unbalanced quotes in <{name}>"));
                         }
                         names.push(name.clone());

@@ -39,6 +39,15 @@ pub enum SetValue {
     Integer(i32),
 }
 
+impl std::fmt::Display for SetValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SetValue::Real(x) => write!(f, "{x}"),
+            SetValue::Integer(x) => write!(f, "{x}"),
+        }
+    }
+}
+
 /// One `--set name=value`, resolved.
 #[derive(Debug, Clone)]
 pub struct Setting {

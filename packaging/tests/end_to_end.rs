@@ -13,9 +13,9 @@ fn target_dir() -> PathBuf {
     }
 }
 
-/// Runs `packaging run --stop 2 --out DIR` once and returns DIR.
-fn run_once() -> PathBuf {
-    let out = std::env::temp_dir().join(format!("packaging_e2e_{}", std::process::id()));
+/// Runs `packaging run --stop 2 --set road_class=D --out DIR` (DIR unique per `tag`), returns DIR.
+fn run_once(tag: &str) -> PathBuf {
+    let out = std::env::temp_dir().join(format!("packaging_e2e_{tag}_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let res = Command::new(env!("CARGO_BIN_EXE_packaging"))
         .args(["run", "--stop", "2", "--set", "road_class=D", "--out"])
@@ -46,7 +46,7 @@ fn run_once() -> PathBuf {
 
 #[test]
 fn packaging_run_produces_fmu_csv_and_svg() {
-    let out = run_once();
+    let out = run_once("layout");
     let id = lunar_rover::model_description::MODEL_IDENTIFIER;
 
     // The archive: exact entry names, no ./, modelDescription at the root, the .so is an ELF.
@@ -134,4 +134,70 @@ fn packaging_run_produces_fmu_csv_and_svg() {
         "unbalanced tags in the SVG"
     );
     let _ = std::fs::remove_dir_all(&out);
+}
+
+#[path = "../src/importer.rs"]
+mod importer;
+
+/// The importer against the real binary: the variadic logger receives the FMU's messages, a
+/// wrong GUID is refused with a logged reason, an out-of-range parameter is an error naming it.
+#[test]
+fn importer_talks_to_the_real_binary() {
+    use importer::{FmuLibrary, Instance, Status};
+    let out = run_once("importer");
+    let _ = std::fs::remove_dir_all(&out);
+    let so = target_dir().join("release").join("liblunar_rover.so");
+    let lib = FmuLibrary::load(&so).expect("load");
+    assert_eq!(lib.get_version(), "2.0");
+    assert_eq!(lib.get_types_platform(), "default");
+    let err = Instance::instantiate(
+        &lib,
+        "wrong",
+        "{00000000-0000-0000-0000-000000000000}",
+        "",
+        false,
+        true,
+    )
+    .err()
+    .expect("wrong GUID must be refused");
+    assert!(
+        !err.logs.is_empty(),
+        "no log record for the wrong GUID: {err}"
+    );
+    assert!(
+        err.logs
+            .iter()
+            .all(|r| r.instance == "wrong" && r.status == Status::Error),
+        "{err}"
+    );
+    let guid = lunar_rover::model_description::GUID;
+    let mut inst = Instance::instantiate(
+        &lib,
+        "ok",
+        guid,
+        "file:///nonexistent/resources",
+        false,
+        true,
+    )
+    .expect("instantiate");
+    let (index, _) = lunar_rover::model_description::by_name("k").expect("k");
+    let vr_k = lunar_rover::model_description::value_reference(index).expect("vr");
+    assert_eq!(inst.set_real(&[vr_k], &[-1.0]), Status::Error);
+    let logs = inst.take_logs();
+    let msg = logs
+        .iter()
+        .find(|r| r.status == Status::Error)
+        .map(|r| r.message.clone())
+        .unwrap_or_default();
+    assert!(
+        msg.contains("k") && msg.contains("-1"),
+        "error message does not name k = -1: {logs:?}"
+    );
+    assert!(!msg.contains("%s"), "logger format not rendered: {msg}");
+    assert_eq!(inst.set_real(&[vr_k], &[7000.0]), Status::Ok);
+    assert_eq!(
+        inst.get_real(&[vr_k]),
+        Err(Status::Error),
+        "GetReal is illegal in Instantiated"
+    );
 }

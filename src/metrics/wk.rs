@@ -117,7 +117,7 @@ impl WkFilter {
         self.sections
             .iter()
             .fold(Complex::new(1.0, 0.0), |h, sec| h * sec.response(s))
-            .norm()
+            .norm_sqr().sqrt()
     }
 
     /// State derivatives `dx = A x + B u` for the input `u` (unweighted acceleration, m/s^2).
@@ -250,7 +250,7 @@ mod tests {
             assert!(l.re < -1.0, "eigenvalue {l} not in the left half-plane");
         }
         // Fastest pole pair is the 100 Hz band limit.
-        let fastest = eigs.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let fastest = eigs.iter().map(|l| l.norm_sqr().sqrt()).fold(0.0, f64::max);
         assert!((fastest / (2.0 * PI * 100.0) - 1.0).abs() < 1e-6);
     }
 

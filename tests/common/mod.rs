@@ -20,4 +20,5 @@ pub mod model;
 pub mod reference;
 pub mod run;
 
+#[allow(unused_imports)]
 pub use fmu::{fmu_dir, fmu_path, load, resource_uri, so_path};

@@ -10,9 +10,11 @@ import contract
 import helpers
 
 #: Communication step, s, and stop time, s, of the system runs.
-STEP, STOP = 1e-3, 3.0
-#: RoadSource's default sine: amplitude, m, and frequency, Hz.
-AMPLITUDE, FREQUENCY = 0.02, 1.0
+STEP, STOP = 1e-3, 6.0
+#: RoadSource's default sine (partners/road_source.py): amplitude, m, and frequency, Hz. The
+#: frequency is well below the wheel-on-soil mode (f_mode1 about 2.1 Hz), where the wheel follows
+#: the road almost one to one (at 1 Hz it overshoots: 26 mm for 20 mm).
+AMPLITUDE, FREQUENCY = 0.02, 0.25
 #: Transient excluded from the road-following checks, s.
 SETTLE = 1.0
 
@@ -48,24 +50,34 @@ def _check_coupling(r):
     assert len(r) == n and r["time"][-1] == pytest.approx(STOP, abs=1e-9)
     for name in SIGNALS:
         assert np.all(np.isfinite(r[name])), f"non-finite {name}"
+    np.testing.assert_allclose(r["h"], AMPLITUDE * np.sin(2 * np.pi * FREQUENCY * r["time"]), rtol=0, atol=1e-9,
+                               err_msg="RoadSource is not the expected sine")
     # connections carry the values unchanged at the communication points
     np.testing.assert_array_equal(r["q_ext"], r["h"], err_msg="quarter.q_ext != road.h")
     np.testing.assert_array_equal(r["a_in"], r["a1"], err_msg="seat.a_in != quarter.a1")
-    # each FMU used, during step k+1, the input it was given at point k
-    np.testing.assert_allclose(r["q"][1:], r["q_ext"][:-1], rtol=0, atol=1e-9,
-                               err_msg="quarter.q is not the road input of the step: road_method not external?")
+    # the road under the wheel is the external input: the one given at point k (used during step k+1),
+    # or the latest one, since q may be refreshed when q_ext is set (direct feed-through)
+    used = np.allclose(r["q"][1:], r["q_ext"][:-1], rtol=0, atol=1e-9)
+    latest = np.allclose(r["q"][1:], r["q_ext"][1:], rtol=0, atol=1e-9)
+    assert used or latest, (f"quarter.q is not the road input (road_method not external?): "
+                            f"max |q - q_ext| = {np.max(np.abs(r['q'] - r['q_ext']))} m")
+    # the seat used, during step k+1, the a1 it was given at point k
     np.testing.assert_array_equal(r["a_used"][1:], r["a_in"][:-1], err_msg="seat did not consume a1")
     # the seat's integral of our a1 is our velocity change (rectangle rule on the 1 ms grid)
     dv = r["v1"] - r["v1"][0] + r["a1"][0] * STEP
     err = np.max(np.abs(r["v_int"] - dv))
     assert err < 0.02 * np.max(np.abs(dv)) + 1e-4, f"seat integral of a1 departs from v1 by {err} m/s"
-    # the wheel follows the road sine
-    late = r["time"] >= SETTLE
-    y2, h = r["y2"][late] - r["y2"][late].mean(), r["h"][late]
+    _check_wheel_follows_road(r["time"], r["y2"], r["h"])
+
+
+def _check_wheel_follows_road(t, y2, h):
+    """After the transient, y2 moves with the road sine, at about its amplitude."""
+    late = t >= SETTLE
+    y2, h = y2[late] - y2[late].mean(), h[late]
     corr = float(np.corrcoef(y2, h)[0, 1])
-    assert corr > 0.95, f"correlation of y2 with the road input {corr}"
+    assert corr > 0.99, f"correlation of y2 with the road input {corr}"
     amplitude = float(np.ptp(y2)) / 2
-    assert amplitude == pytest.approx(AMPLITUDE, rel=0.15), f"y2 amplitude {amplitude} m for a {AMPLITUDE} m road"
+    assert amplitude == pytest.approx(AMPLITUDE, rel=0.05), f"y2 amplitude {amplitude} m for a {AMPLITUDE} m road"
 
 
 def test_ecos_system_couples_road_and_seat(quarter_integer_view, partner_fmus):
@@ -115,12 +127,11 @@ def test_fmpy_runs_the_system_from_an_ssp(fmu_path, partner_fmus, work_dir):
     r = simulate_ssp(str(ssp), stop_time=STOP, step_size=STEP, parameter_set=ParameterSet(parameters=parameters))
     # fmpy's rows hold the values after the step that starts at `time`
     t = r["time"] + STEP
-    late = t >= SETTLE
     np.testing.assert_array_equal(r["quarter.q_ext"], r["road.h"])
     np.testing.assert_array_equal(r["seat.a_in"], r["quarter.a1"])
     np.testing.assert_array_equal(r["seat.a_used"][1:], r["quarter.a1"][:-1])
     np.testing.assert_allclose(r["quarter.q"][1:], r["road.h"][:-1], rtol=0, atol=1e-9,
                                err_msg="quarter.q is not the road input of the step: road_method not external?")
-    y2 = r["quarter.y2"][late] - r["quarter.y2"][late].mean()
-    assert float(np.corrcoef(y2, r["road.h"][late])[0, 1]) > 0.95
-    assert float(np.ptp(y2)) / 2 == pytest.approx(AMPLITUDE, rel=0.15)
+    assert t[-1] == pytest.approx(STOP, abs=1e-9)
+    assert all(np.all(np.isfinite(r[name])) for name in r.dtype.names)
+    _check_wheel_follows_road(t, r["quarter.y2"], r["road.h"])

@@ -65,8 +65,12 @@ def test_matches_low_level_fmu2slave_runs(default_result, unzipdir, model_descri
 def _core_reference(path):
     if not path.is_file():
         pytest.skip(f"physics-core reference {path} not found (written by the Rust test suite)")
-    ref = np.genfromtxt(path, delimiter=",", names=True)
-    missing = {"time", "y1", "y2", "Fz", "a_w_rms"} - set(ref.dtype.names)
+    with open(path, encoding="utf-8") as f:
+        header = [name.strip().strip('"') for name in f.readline().split(",")]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    assert data.shape[1] == len(header), f"{path}: {len(header)} header names, {data.shape[1]} columns"
+    ref = np.rec.fromarrays(data.T, names=header)
+    missing = {"time", "y1", "y2", "Fz", "a_w_rms"} - set(header)
     assert not missing, f"{path} lacks columns {sorted(missing)}"
     return ref
 

@@ -12,7 +12,7 @@ class RoadSource(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.amplitude = 0.02
-        self.frequency = 1.0
+        self.frequency = 0.25
         self.h = 0.0
         self.register_variable(Real("amplitude", causality=Fmi2Causality.parameter,
                                     variability=Fmi2Variability.tunable))
