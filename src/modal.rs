@@ -46,7 +46,12 @@ pub fn quarter_car_matrix(m1: f64, m2: f64, k: f64, c: f64, kt: f64, ct: f64) ->
 
 /// Sort eigenvalues by magnitude, ties (conjugate pairs) by imaginary part, negative first.
 fn sort_by_magnitude(v: &mut [Complex<f64>]) {
-    v.sort_by(|a, b| a.norm_sqr().sqrt().total_cmp(&b.norm_sqr().sqrt()).then(a.im.total_cmp(&b.im)));
+    v.sort_by(|a, b| {
+        a.norm_sqr()
+            .sqrt()
+            .total_cmp(&b.norm_sqr().sqrt())
+            .then(a.im.total_cmp(&b.im))
+    });
 }
 
 /// Eigenvalues of the 4x4 state matrix `a`, 1/s (complex), sorted by magnitude (conjugates

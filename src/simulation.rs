@@ -65,6 +65,10 @@ pub struct Simulation {
     running_now: f64,
     peaks: Peaks,
     now: Instant,
+    /// Derivatives at the current state (the next step's first RK4 stage when reusable).
+    now_rate: State,
+    /// Time at which `now` and `now_rate` were evaluated, s (NaN: not valid).
+    now_time: f64,
     statics: Statics,
 }
 
@@ -178,6 +182,8 @@ impl Simulation {
             running_now: 0.0,
             peaks: Peaks::default(),
             now: Instant::default(),
+            now_rate: [0.0; NS],
+            now_time: f64::NAN,
             statics,
         };
         sim.refresh_now();
@@ -295,12 +301,20 @@ impl Simulation {
             wk: &self.wk,
         };
         let x0 = self.x;
+        // `now` was evaluated at this very state, time and inputs; it can serve as the first
+        // stage unless the time-filter road just entered a new interval (its slope changed).
+        let reuse = self.now_time == t && !matches!(env.terrain, Terrain::TimeFilter(_));
         let mut k1 = [0.0; NS];
         let mut k2 = [0.0; NS];
         let mut k3 = [0.0; NS];
         let mut k4 = [0.0; NS];
         let mut xs = [0.0; NS];
-        let first = dynamics::derivatives(t, &x0, &mut env, &mut k1);
+        let first = if reuse {
+            k1 = self.now_rate;
+            self.now
+        } else {
+            dynamics::derivatives(t, &x0, &mut env, &mut k1)
+        };
         for i in 0..NS {
             xs[i] = x0[i] + 0.5 * h * k1[i];
         }
@@ -352,6 +366,8 @@ impl Simulation {
         };
         let mut dx = [0.0; NS];
         self.now = dynamics::derivatives(self.t, &self.x, &mut env, &mut dx);
+        self.now_rate = dx;
+        self.now_time = self.t;
         let now = self.now;
         self.record_peaks(&now);
     }

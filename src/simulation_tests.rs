@@ -25,7 +25,11 @@ fn get(o: &Outputs, name: &str) -> f64 {
 
 #[test]
 fn starts_at_static_equilibrium_for_every_contact_model() {
-    for cm in [ContactModel::Rigid, ContactModel::Soil, ContactModel::SoilHysteretic] {
+    for cm in [
+        ContactModel::Rigid,
+        ContactModel::Soil,
+        ContactModel::SoilHysteretic,
+    ] {
         let p = Params {
             contact_model: cm,
             ..Params::default()
@@ -38,8 +42,15 @@ fn starts_at_static_equilibrium_for_every_contact_model() {
         let sim = Simulation::start(&p, rest, 0.0).unwrap();
         let o = sim.outputs();
         let w = p.weight();
-        assert!((get(&o, "Fz") - w).abs() < 1e-6 * w, "{cm:?}: Fz {}", get(&o, "Fz"));
-        assert!(get(&o, "a1").abs() < 1e-9 && get(&o, "a2").abs() < 1e-6, "{cm:?}");
+        assert!(
+            (get(&o, "Fz") - w).abs() < 1e-6 * w,
+            "{cm:?}: Fz {}",
+            get(&o, "Fz")
+        );
+        assert!(
+            get(&o, "a1").abs() < 1e-9 && get(&o, "a2").abs() < 1e-6,
+            "{cm:?}"
+        );
         assert_eq!(get(&o, "d"), 0.0);
         assert!(get(&o, "z0") > 0.0 && get(&o, "in_contact") == 1.0);
     }
@@ -74,7 +85,11 @@ fn linearised_modes_match_model_md() {
     // damping ratio 0.16; linearised soil stiffness 29 890 N/m.
     let sim = Simulation::new(&Params::default()).unwrap();
     let st = sim.statics();
-    assert!((st.k_soil - 29_890.0).abs() < 0.005 * 29_890.0, "{}", st.k_soil);
+    assert!(
+        (st.k_soil - 29_890.0).abs() < 0.005 * 29_890.0,
+        "{}",
+        st.k_soil
+    );
     let mut reals: Vec<f64> = st
         .eigenvalues
         .iter()
@@ -86,7 +101,11 @@ fn linearised_modes_match_model_md() {
     assert!((reals[0] + 416.0).abs() < 0.01 * 416.0, "{reals:?}");
     assert!((reals[1] + 1.12).abs() < 0.01 * 1.12, "{reals:?}");
     let o = sim.outputs();
-    assert!((get(&o, "f_mode1") - 2.12).abs() < 0.01, "{}", get(&o, "f_mode1"));
+    assert!(
+        (get(&o, "f_mode1") - 2.12).abs() < 0.01,
+        "{}",
+        get(&o, "f_mode1")
+    );
     assert!((get(&o, "zeta_mode1") - 0.16).abs() < 0.005);
     // Rigid road with the wheel locked: the 1-DOF sprung mass, 1.028 Hz, damping ratio 2.97.
     let (mode, poles) = crate::modal::one_dof(150.0, 6260.0, 5753.0);
@@ -104,7 +123,8 @@ fn result_does_not_depend_on_how_the_caller_slices_time() {
     let (_, coarse) = run(&p, 10.0, 20e-3);
     let (_, odd) = run(&p, 9.1, 1.3e-3);
     let y1: Vec<f64> = fine.iter().map(|(_, o)| get(o, "y1")).collect();
-    let p2p = y1.iter().cloned().fold(f64::MIN, f64::max) - y1.iter().cloned().fold(f64::MAX, f64::min);
+    let p2p =
+        y1.iter().cloned().fold(f64::MIN, f64::max) - y1.iter().cloned().fold(f64::MAX, f64::min);
     assert!(p2p > 0.01, "the road must excite the car: p2p {p2p}");
     for (other, label) in [(&coarse, "20 ms"), (&odd, "1.3 ms")] {
         let mut worst: f64 = 0.0;
@@ -118,7 +138,10 @@ fn result_does_not_depend_on_how_the_caller_slices_time() {
             worst = worst.max((get(o, "y1") - y1[i]).abs());
         }
         assert!(common >= 60, "{label}: only {common} common times");
-        assert!(worst < 0.01 * p2p, "{label}: worst y1 difference {worst} vs p2p {p2p}");
+        assert!(
+            worst < 0.01 * p2p,
+            "{label}: worst y1 difference {worst} vs p2p {p2p}"
+        );
         let (t_end, last) = other.last().unwrap();
         let i_end = (t_end / 1e-3).round() as usize - 1;
         let a = get(last, "a_w_rms");
@@ -170,7 +193,10 @@ fn undamped_soil_oscillation_conserves_energy() {
     sim.set_inputs(Inputs::default()).unwrap();
     let e0 = energy(&sim, &p);
     let excess = e0 - e_eq;
-    assert!(excess > 0.1, "displaced state must carry energy: {excess} J");
+    assert!(
+        excess > 0.1,
+        "displaced state must carry energy: {excess} J"
+    );
     let mut worst: f64 = 0.0;
     let mut min_fz = f64::MAX;
     for i in 0..10_000 {
@@ -178,7 +204,10 @@ fn undamped_soil_oscillation_conserves_energy() {
         worst = worst.max((energy(&sim, &p) - e0).abs());
         min_fz = min_fz.min(sim.contact_now().fz);
     }
-    assert!(min_fz > 0.0, "stays in contact (smooth law), min Fz {min_fz}");
+    assert!(
+        min_fz > 0.0,
+        "stays in contact (smooth law), min Fz {min_fz}"
+    );
     assert!(
         worst < 1e-6 * excess,
         "energy drift {worst} J of {excess} J oscillation energy"
@@ -189,7 +218,11 @@ fn undamped_soil_oscillation_conserves_energy() {
 #[test]
 fn harsh_roads_never_give_negative_force_or_nan() {
     for (class, speed) in [(RoadClass::E, 5.0), (RoadClass::H, 5.0)] {
-        for cm in [ContactModel::Rigid, ContactModel::Soil, ContactModel::SoilHysteretic] {
+        for cm in [
+            ContactModel::Rigid,
+            ContactModel::Soil,
+            ContactModel::SoilHysteretic,
+        ] {
             let p = Params {
                 contact_model: cm,
                 road_class: class,
@@ -207,11 +240,17 @@ fn harsh_roads_never_give_negative_force_or_nan() {
             for i in 0..5000 {
                 sim.advance(i as f64 * 2e-3, 2e-3).unwrap();
                 let o = sim.outputs();
-                assert!(o.values.iter().all(|v| v.is_finite()), "{cm:?} {class:?}: {o:?}");
+                assert!(
+                    o.values.iter().all(|v| v.is_finite()),
+                    "{cm:?} {class:?}: {o:?}"
+                );
                 assert!(get(&o, "Fz") >= 0.0);
             }
             let o = sim.outputs();
-            assert!(get(&o, "airborne_fraction") > 0.0, "{cm:?} {class:?} never airborne");
+            assert!(
+                get(&o, "airborne_fraction") > 0.0,
+                "{cm:?} {class:?} never airborne"
+            );
             assert!(get(&o, "a_w_rms") > 0.0 && get(&o, "vdv") > 0.0 && get(&o, "mtvv") > 0.0);
         }
     }
@@ -223,16 +262,27 @@ fn metrics_are_consistent() {
     let o = sim.outputs();
     // RMS from the integrated states against the RMS of the 1 ms samples of the same signals.
     let n = out.len() as f64;
-    let sample_rms = |name: &str| (out.iter().map(|(_, o)| get(o, name).powi(2)).sum::<f64>() / n).sqrt();
+    let sample_rms =
+        |name: &str| (out.iter().map(|(_, o)| get(o, name).powi(2)).sum::<f64>() / n).sqrt();
     for (metric, signal) in [("a_w_rms", "a_w"), ("a_rms", "a1"), ("d_rms", "d")] {
         let a = get(&o, metric);
         let b = sample_rms(signal);
         assert!((a - b).abs() < 0.02 * b, "{metric} {a} vs sampled {b}");
     }
-    let peak = out.iter().map(|(_, o)| get(o, "a_w").abs()).fold(0.0, f64::max);
+    let peak = out
+        .iter()
+        .map(|(_, o)| get(o, "a_w").abs())
+        .fold(0.0, f64::max);
     assert!(get(&o, "crest_factor") >= peak / get(&o, "a_w_rms") - 1e-9);
-    assert!(get(&o, "mtvv") >= get(&o, "a_w_rms"), "MTVV is at least the overall RMS here");
-    let air = out.iter().filter(|(_, o)| get(o, "in_contact") == 0.0).count() as f64 / n;
+    assert!(
+        get(&o, "mtvv") >= get(&o, "a_w_rms"),
+        "MTVV is at least the overall RMS here"
+    );
+    let air = out
+        .iter()
+        .filter(|(_, o)| get(o, "in_contact") == 0.0)
+        .count() as f64
+        / n;
     assert!((get(&o, "airborne_fraction") - air).abs() < 0.02, "{air}");
     assert!(get(&o, "dlc") > 0.0 && get(&o, "z_peak") >= get(&o, "z_rms"));
     let vdv4: f64 = out.iter().map(|(_, o)| get(o, "a_w").powi(4) * 1e-3).sum();
@@ -252,7 +302,8 @@ fn state_round_trips_through_bytes() {
             let mut w = crate::codec::ByteWriter::new();
             a.save(&mut w);
             let mut b = Simulation::new(&p).unwrap();
-            b.restore(&mut crate::codec::ByteReader::new(&w.buf)).unwrap();
+            b.restore(&mut crate::codec::ByteReader::new(&w.buf))
+                .unwrap();
             for i in 0..500 {
                 let t = 1.0 + i as f64 * 1e-3;
                 a.advance(t, 1e-3).unwrap();
@@ -263,7 +314,12 @@ fn state_round_trips_through_bytes() {
             assert_eq!(a.outputs(), b.outputs());
             // Truncated data is rejected and leaves the simulation unchanged.
             let before = b.outputs();
-            assert!(b.restore(&mut crate::codec::ByteReader::new(&w.buf[..w.buf.len() - 3])).is_err());
+            assert!(
+                b.restore(&mut crate::codec::ByteReader::new(
+                    &w.buf[..w.buf.len() - 3]
+                ))
+                .is_err()
+            );
             assert_eq!(b.outputs(), before);
         }
     }
@@ -271,13 +327,21 @@ fn state_round_trips_through_bytes() {
 
 #[test]
 fn every_road_method_runs_and_external_road_moves_the_wheel() {
-    for method in [RoadMethod::Ar1, RoadMethod::Harmonic, RoadMethod::TimeFilter, RoadMethod::External] {
+    for method in [
+        RoadMethod::Ar1,
+        RoadMethod::Harmonic,
+        RoadMethod::TimeFilter,
+        RoadMethod::External,
+    ] {
         let p = Params {
             road_method: method,
             ..Params::default()
         };
         let (sim, _) = run(&p, 1.0, 1e-3);
-        assert!(sim.outputs().values.iter().all(|v| v.is_finite()), "{method:?}");
+        assert!(
+            sim.outputs().values.iter().all(|v| v.is_finite()),
+            "{method:?}"
+        );
     }
     let p = Params {
         road_method: RoadMethod::External,
@@ -286,7 +350,10 @@ fn every_road_method_runs_and_external_road_moves_the_wheel() {
     let mut sim = Simulation::new(&p).unwrap();
     let y0 = sim.state()[dynamics::Y2];
     sim.advance(0.0, 0.5).unwrap();
-    assert!((sim.state()[dynamics::Y2] - y0).abs() < 1e-9, "flat road: the wheel stays put");
+    assert!(
+        (sim.state()[dynamics::Y2] - y0).abs() < 1e-9,
+        "flat road: the wheel stays put"
+    );
     sim.set_inputs(Inputs {
         q_ext: 0.05,
         ..Inputs::default()
@@ -294,7 +361,10 @@ fn every_road_method_runs_and_external_road_moves_the_wheel() {
     .unwrap();
     sim.advance(0.5, 3.0).unwrap();
     let dy = sim.state()[dynamics::Y2] - y0;
-    assert!((dy - 0.05).abs() < 1e-3, "a 50 mm step lifts the wheel 50 mm: {dy}");
+    assert!(
+        (dy - 0.05).abs() < 1e-3,
+        "a 50 mm step lifts the wheel 50 mm: {dy}"
+    );
 }
 
 /// Writes the physics core's own default run (DefaultExperiment: 0..10 s in 1 ms steps) to

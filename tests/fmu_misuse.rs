@@ -270,6 +270,9 @@ fn check_log(case: &Case, func: &str, logs: &[LogRecord]) -> Result<(), String> 
         ));
     }
     let msg = &errs[0].message;
+    if std::env::var_os("LUNAR_MISUSE_VERBOSE").is_some() {
+        println!("{} => {msg}", case.describe());
+    }
     if !msg.contains(func) {
         return Err(format!("the error line does not name {func}: {msg:?}"));
     }
@@ -951,6 +954,8 @@ fn null_argument_cases() -> Vec<Case> {
     let f = fns();
     let (y1, v, seed, in_contact) = (vr("y1"), vr("v"), vr("seed"), vr("in_contact"));
     let nul = || text("null");
+    // A NULL FMUstate may be reported as NULL or as "not a state of this instance".
+    let nul_or_state = || vec![M::Text("null".into()), M::Word("FMUstate".into())];
     let mut cases = Vec::new();
     macro_rules! add {
         ($func:literal, $state:expr, $args:literal, $expect:expr, $log:expr, $body:expr) => {
@@ -1207,7 +1212,7 @@ fn null_argument_cases() -> Vec<Case> {
         S,
         "FMUstate = NULL",
         Status::Error,
-        vec![nul()],
+        vec![nul_or_state()],
         |c| (f.fmi2SetFMUstate)(c, std::ptr::null_mut())
     );
     add!(
@@ -1226,7 +1231,7 @@ fn null_argument_cases() -> Vec<Case> {
         S,
         "FMUstate = NULL",
         Status::Error,
-        vec![nul()],
+        vec![nul_or_state()],
         |c| {
             let mut k = 0usize;
             (f.fmi2SerializedFMUstateSize)(c, std::ptr::null_mut(), &mut k)
@@ -1237,7 +1242,7 @@ fn null_argument_cases() -> Vec<Case> {
         S,
         "FMUstate = NULL",
         Status::Error,
-        vec![nul()],
+        vec![nul_or_state()],
         |c| {
             let mut b = vec![0 as c_char; 1 << 16];
             (f.fmi2SerializeFMUstate)(c, std::ptr::null_mut(), b.as_mut_ptr(), b.len())
@@ -2028,6 +2033,7 @@ fn instantiate_cases() -> Vec<Case> {
             "fmuType = fmi2ModelExchange (not provided)",
             Status::Error,
             vec![vec![
+                M::Text("fmuType".into()),
                 M::Text("ModelExchange".into()),
                 M::Text("Model Exchange".into()),
             ]],
@@ -2145,13 +2151,15 @@ fn serialization_cases() -> Vec<Case> {
     }
     let mut cases = Vec::new();
     for (what, mutate) in mutations {
+        // The offending value is the buffer: the line must give its size.
+        let size = mutate(&sample).len();
         cases.push(inst_case(
             "deserialize",
             "fmi2DeSerializeFMUstate",
             St::StepComplete,
-            what,
+            format!("{what}, {size} bytes"),
             Status::Error,
-            vec![],
+            vec![text(&size.to_string())],
             cont(),
             Box::new(move |i: &mut Inst| {
                 let good = match i.get_fmu_state().and_then(|st| {

@@ -200,4 +200,9 @@ fn importer_talks_to_the_real_binary() {
         Err(Status::Error),
         "GetReal is illegal in Instantiated"
     );
+    let logs = inst.free_instance();
+    assert!(
+        logs.iter().any(|r| r.message.contains("fmi2GetReal")),
+        "illegal call not logged: {logs:?}"
+    );
 }

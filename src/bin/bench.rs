@@ -5,7 +5,8 @@
 //! a1 (sampled at 1 ms) against a converged reference run of the same scenario with a 16x finer
 //! internal step, relative to the RMS of a1.
 //!
-//! Usage: `cargo run --release --bin bench -- [--duration 1000] [--reference-duration 100]`
+//! Usage: `cargo run --release --bin bench -- [--duration 1000] [--reference-duration 100]
+//! [--h-max 0.0005] [--only Soil/paper]`
 
 use lunar_rover::{ContactModel, LoadLaw, Params, Simulation};
 use std::time::Instant;
@@ -59,7 +60,19 @@ fn main() {
         (ContactModel::SoilHysteretic, LoadLaw::Paper),
         (ContactModel::Rigid, LoadLaw::Paper),
     ];
+    let only: Option<String> = std::env::args()
+        .collect::<Vec<_>>()
+        .windows(2)
+        .find(|w| w[0] == "--only")
+        .map(|w| w[1].clone());
     for (cm, law) in cases {
+        let label = format!("{cm:?}/{}", law.name());
+        if only
+            .as_deref()
+            .is_some_and(|o| !label.eq_ignore_ascii_case(o))
+        {
+            continue;
+        }
         let p = Params {
             contact_model: cm,
             load_law: law,

@@ -1348,5 +1348,4 @@ mod tests {
         assert!(e.contains("n = 2.5"), "{e}");
         assert!(HystereticSoil::try_new(DX, KS, 1.0, B, -1.0).is_err());
     }
-
 }

@@ -117,7 +117,8 @@ impl WkFilter {
         self.sections
             .iter()
             .fold(Complex::new(1.0, 0.0), |h, sec| h * sec.response(s))
-            .norm_sqr().sqrt()
+            .norm_sqr()
+            .sqrt()
     }
 
     /// State derivatives `dx = A x + B u` for the input `u` (unweighted acceleration, m/s^2).

@@ -192,9 +192,10 @@ impl Ar1Road {
         if s.is_nan() || s.abs() >= MAX_NODE as f64 {
             return None;
         }
-        let fl = s.floor();
-        let t = s - fl;
-        let i = fl as i64;
+        // floor without a libm call (the x86_64 baseline has no SSE4.1 rounding instruction)
+        let trunc = s as i64;
+        let i = if (trunc as f64) > s { trunc - 1 } else { trunc };
+        let t = s - i as f64;
         if i >= 0 {
             let base = self.block(i >> BLOCK_BITS);
             let k = base + (i & (BLOCK as i64 - 1)) as usize;

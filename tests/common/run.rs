@@ -40,24 +40,17 @@ pub fn set(inst: &mut Inst, name: &str, value: Value) -> Status {
     }
 }
 
-/// The enumeration item value of `item` in the type of variable `var` (from the XML).
+/// The enumeration item value of `item` in the declared type of variable `var` (types from
+/// `lunar_rover::model_description`: fmi-rs 0.3.4 parses only the first `<SimpleType>`).
 pub fn enum_value(var: &str, item: &str) -> i32 {
-    let m = model();
-    let ty = m
+    let ty = model()
         .var(var)
         .enum_type
         .clone()
         .unwrap_or_else(|| panic!("{var} is not an Enumeration"));
-    m.md.typeDefinitions
-        .iter()
-        .find_map(|t| match t {
-            fmi_rs::model_description::fmi2::SimpleType::Enumeration { name, items, .. }
-                if *name == ty =>
-            {
-                items.iter().find(|i| i.name == item).map(|i| i.value)
-            }
-            _ => None,
-        })
+    lunar_rover::model_description::enum_type(&ty)
+        .and_then(|t| t.items.iter().find(|i| i.name == item))
+        .map(|i| i.value)
         .unwrap_or_else(|| panic!("type {ty} has no item {item}"))
 }
 
