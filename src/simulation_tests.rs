@@ -399,3 +399,104 @@ fn writes_core_reference_of_the_default_experiment() {
     assert_eq!(last[4], get(&out.last().unwrap().1, "a_w_rms"));
     assert_eq!(back.lines().count(), 10_001);
 }
+
+/// Issue 4, item 2: the harshest supported case, class H road at 18 km/h, for each contact model
+/// with the stiff and the soft end of every parameter's studied range (MODEL.md sections 6 and
+/// 8, the soil presets), never yields NaN or Inf in any output, and Fz is never negative. A run
+/// that cannot continue must stop with an error and leave finite outputs.
+#[test]
+fn extremes_of_every_parameter_range_stay_finite_on_the_harshest_road() {
+    use crate::terramechanics::SoilPreset;
+    type Tweak = (&'static str, fn(&mut Params));
+    let tweaks: Vec<Tweak> = vec![
+        ("nominal", |_| {}),
+        ("r = 0.15", |p| p.r = 0.15),
+        ("r = 0.5", |p| p.r = 0.5),
+        ("b = 0.1", |p| p.b = 0.1),
+        ("b = 0.3", |p| p.b = 0.3),
+        ("m1 = 50", |p| p.m1 = 50.0),
+        ("m1 = 400", |p| p.m1 = 400.0),
+        ("m2 = 5", |p| p.m2 = 5.0),
+        ("m2 = 50", |p| p.m2 = 50.0),
+        ("k = 3000", |p| p.k = 3000.0),
+        ("k = 60000", |p| p.k = 60_000.0),
+        ("c = 0", |p| p.c = 0.0),
+        ("c = 20000", |p| p.c = 20_000.0),
+        ("g = 9.81", |p| p.g = 9.81),
+        ("n = 0.5", |p| p.n = 0.5),
+        ("n = 2", |p| p.n = 2.0),
+        ("c_s = 2000", |p| p.c_s = 2000.0),
+        ("kt = 1e5", |p| p.kt = 1e5),
+        ("kt = 2e7", |p| p.kt = 2e7),
+        ("zeta_t = 0", |p| p.zeta_t = 0.0),
+        ("zeta_t = 1", |p| p.zeta_t = 1.0),
+        ("K_e = 1e6", |p| p.k_e = 1e6),
+        ("K_e = 1e9", |p| p.k_e = 1e9),
+        ("bekker", |p| p.load_law = LoadLaw::Bekker),
+        ("wong_reece s", |p| p.load_law = LoadLaw::WongReece),
+        ("quadrature", |p| p.load_law = LoadLaw::WongReeceQuadrature),
+        ("harmonic road", |p| p.road_method = RoadMethod::Harmonic),
+        ("time filter", |p| p.road_method = RoadMethod::TimeFilter),
+    ];
+    let mut runs = 0;
+    for cm in [
+        ContactModel::Rigid,
+        ContactModel::Soil,
+        ContactModel::SoilHysteretic,
+    ] {
+        let mut cases: Vec<(String, Params)> = tweaks
+            .iter()
+            .map(|(label, tweak)| {
+                let mut p = Params {
+                    contact_model: cm,
+                    road_class: RoadClass::H,
+                    ..Params::default()
+                };
+                tweak(&mut p);
+                (label.to_string(), p)
+            })
+            .collect();
+        for preset in SoilPreset::ALL {
+            cases.push((
+                format!("{preset:?}"),
+                Params {
+                    contact_model: cm,
+                    road_class: RoadClass::H,
+                    soil_preset: Some(preset),
+                    ..Params::default()
+                },
+            ));
+        }
+        for (label, p) in cases {
+            let inputs = Inputs {
+                v: 5.0,
+                s: 0.3,
+                ..Inputs::default()
+            };
+            let mut sim = Simulation::start(&p, inputs, 0.0)
+                .unwrap_or_else(|e| panic!("{cm:?} {label}: {e}"));
+            runs += 1;
+            for i in 0..1000 {
+                let t = i as f64 * 2e-3;
+                let step = sim.advance(t, 2e-3);
+                let o = sim.outputs();
+                let bad: Vec<&str> = crate::outputs::OUTPUT_NAMES
+                    .iter()
+                    .zip(o.values.iter())
+                    .filter(|(_, v)| !v.is_finite())
+                    .map(|(n, _)| *n)
+                    .collect();
+                assert!(
+                    bad.is_empty(),
+                    "{cm:?} {label} at t = {t}: non-finite {bad:?}"
+                );
+                assert!(get(&o, "Fz") >= 0.0, "{cm:?} {label}: Fz < 0");
+                if let Err(e) = step {
+                    // Allowed only as a clean stop with finite outputs (checked above).
+                    panic!("{cm:?} {label}: step failed at t = {t}: {e}");
+                }
+            }
+        }
+    }
+    assert!(runs >= 3 * 35, "{runs} runs");
+}

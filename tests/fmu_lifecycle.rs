@@ -357,6 +357,240 @@ fn fmu_matches_core_soil_hysteretic() {
     fmu_matches_core(item, cm);
 }
 
+/// Every enumeration item of the FMU reaches the core as the same choice: 0.3 s with the item
+/// set through the FMU vs the core with the corresponding `Params` field.
+#[test]
+fn every_enumeration_item_maps_to_the_same_core_choice() {
+    use lunar_rover::{LoadLaw, RoadClass, RoadMethod, SoilPreset};
+    let d = Params::default;
+    let cases: Vec<(&str, &str, Params)> = vec![
+        (
+            "load_law",
+            "paper",
+            Params {
+                load_law: LoadLaw::Paper,
+                ..d()
+            },
+        ),
+        (
+            "load_law",
+            "bekker",
+            Params {
+                load_law: LoadLaw::Bekker,
+                ..d()
+            },
+        ),
+        (
+            "load_law",
+            "wong_reece",
+            Params {
+                load_law: LoadLaw::WongReece,
+                ..d()
+            },
+        ),
+        (
+            "load_law",
+            "wong_reece_quadrature",
+            Params {
+                load_law: LoadLaw::WongReeceQuadrature,
+                ..d()
+            },
+        ),
+        (
+            "road_method",
+            "ar1",
+            Params {
+                road_method: RoadMethod::Ar1,
+                ..d()
+            },
+        ),
+        (
+            "road_method",
+            "harmonic",
+            Params {
+                road_method: RoadMethod::Harmonic,
+                ..d()
+            },
+        ),
+        (
+            "road_method",
+            "time_filter",
+            Params {
+                road_method: RoadMethod::TimeFilter,
+                ..d()
+            },
+        ),
+        (
+            "road_method",
+            "external",
+            Params {
+                road_method: RoadMethod::External,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "A",
+            Params {
+                road_class: RoadClass::A,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "B",
+            Params {
+                road_class: RoadClass::B,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "C",
+            Params {
+                road_class: RoadClass::C,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "D",
+            Params {
+                road_class: RoadClass::D,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "E",
+            Params {
+                road_class: RoadClass::E,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "F",
+            Params {
+                road_class: RoadClass::F,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "G",
+            Params {
+                road_class: RoadClass::G,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "H",
+            Params {
+                road_class: RoadClass::H,
+                ..d()
+            },
+        ),
+        (
+            "road_class",
+            "custom",
+            Params {
+                road_class: RoadClass::Custom,
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "custom",
+            Params {
+                soil_preset: None,
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "lunar_nominal",
+            Params {
+                soil_preset: Some(SoilPreset::LunarNominal),
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "lunar_simulant",
+            Params {
+                soil_preset: Some(SoilPreset::LunarSimulant),
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "lete_sand",
+            Params {
+                soil_preset: Some(SoilPreset::LeteSand),
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "dry_sand",
+            Params {
+                soil_preset: Some(SoilPreset::DrySand),
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "sandy_loam",
+            Params {
+                soil_preset: Some(SoilPreset::SandyLoam),
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "clayey_soil",
+            Params {
+                soil_preset: Some(SoilPreset::ClayeySoil),
+                ..d()
+            },
+        ),
+        (
+            "soil_preset",
+            "snow",
+            Params {
+                soil_preset: Some(SoilPreset::Snow),
+                ..d()
+            },
+        ),
+    ];
+    // Every declared item is covered.
+    for var in ["load_law", "road_method", "road_class", "soil_preset"] {
+        let ty = model().var(var).enum_type.clone().expect("enumeration");
+        let items = md::enum_type(&ty).expect("type").items;
+        for it in items {
+            assert!(
+                cases.iter().any(|c| c.0 == var && c.1 == it.name),
+                "{var} item {} not covered",
+                it.name
+            );
+        }
+    }
+    let steps = uniform_steps(0.0, 1e-3, 300);
+    for (var, item, params) in cases {
+        let mut inst = initialized(
+            &format!("{var}_{item}"),
+            &[(var, Value::Int(enum_value(var, item)))],
+        );
+        let fmu = fmu_trace(&mut inst, &steps, &COMPARED);
+        let core = core_trace(&params, Inputs::default(), &steps, &COMPARED);
+        if let Some(diff) = fmu.first_difference(&core, TOL) {
+            panic!("{var} = {item}: FMU vs core: {diff}");
+        }
+    }
+}
+
 #[test]
 fn default_experiment_matches_core_in_every_output() {
     let names = all_output_names();

@@ -123,6 +123,8 @@ enum After {
     /// The lifecycle continues from the case's state to a DoStep; `holds` (name, value) is
     /// checked as soon as reading is legal.
     Continue { holds: Option<(String, f64)> },
+    /// The lifecycle continues from the given state (the case moved the instance there).
+    ContinueFrom(St),
     /// fmi2GetReal and fmi2Terminate still work.
     Terminate,
     /// `Continue` if a Set function refused the value, else `Reset`.
@@ -375,6 +377,7 @@ fn run_case(case: &Case) -> Result<(), String> {
             let result = match after {
                 After::Nothing => Ok(()),
                 After::Continue { holds } => continue_from(&mut inst, *state, holds),
+                After::ContinueFrom(s) => continue_from(&mut inst, *s, &None),
                 After::Terminate => {
                     let t = inst
                         .get_real(&[vr("time")])
@@ -572,7 +575,6 @@ fn valid_call(func: &'static str, t: f64) -> Act {
         ($body:expr) => {
             Box::new(move |i: &mut Inst| {
                 let c = i.raw();
-                let _ = c;
                 // SAFETY: c is a live instance, all arrays are local and sized for the call.
                 (func, st_of(unsafe { $body(c) }))
             })
@@ -2223,12 +2225,84 @@ fn flip(b: &[u8], at: usize) -> Vec<u8> {
     v
 }
 
+/// Functions allowed in every reachable state (fmi2Reset, the FMU-state functions) must not be
+/// refused: positive controls of the state machine.
+fn allowed_everywhere_cases() -> Vec<Case> {
+    let mut cases = Vec::new();
+    for s in ALL_STATES {
+        cases.push(inst_case(
+            "allowed_everywhere",
+            "fmi2Reset",
+            s,
+            "(allowed)",
+            Status::Ok,
+            vec![],
+            After::ContinueFrom(St::Instantiated),
+            Box::new(|i: &mut Inst| ("fmi2Reset", i.reset())),
+        ));
+        cases.push(inst_case(
+            "allowed_everywhere",
+            "fmi2SetFMUstate",
+            s,
+            "fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate (allowed)",
+            Status::Ok,
+            vec![],
+            cont(),
+            Box::new(|i: &mut Inst| {
+                let st = match i.get_fmu_state() {
+                    Ok(st) => st,
+                    Err(e) => return ("fmi2GetFMUstate", e),
+                };
+                let set = i.set_fmu_state(&st);
+                let freed = i.free_fmu_state(st);
+                if set == Status::Ok && freed != Status::Ok {
+                    return ("fmi2FreeFMUstate", freed);
+                }
+                ("fmi2SetFMUstate", set)
+            }),
+        ));
+        cases.push(inst_case(
+            "allowed_everywhere",
+            "fmi2DeSerializeFMUstate",
+            s,
+            "serialize, deserialize, set, free (allowed)",
+            Status::Ok,
+            vec![],
+            cont(),
+            Box::new(|i: &mut Inst| {
+                let st = match i.get_fmu_state() {
+                    Ok(st) => st,
+                    Err(e) => return ("fmi2GetFMUstate", e),
+                };
+                let bytes = i.serialize_fmu_state(&st);
+                let _ = i.free_fmu_state(st);
+                let bytes = match bytes {
+                    Ok(b) => b,
+                    Err(e) => return ("fmi2SerializeFMUstate", e),
+                };
+                let back = match i.deserialize_fmu_state(&bytes) {
+                    Ok(b) => b,
+                    Err(e) => return ("fmi2DeSerializeFMUstate", e),
+                };
+                let set = i.set_fmu_state(&back);
+                let _ = i.free_fmu_state(back);
+                if set != Status::Ok {
+                    return ("fmi2SetFMUstate", set);
+                }
+                ("fmi2DeSerializeFMUstate", Status::Ok)
+            }),
+        ));
+    }
+    cases
+}
+
 type Builder = fn() -> Vec<Case>;
 
 /// Every category, in order.
 fn catalogue() -> Vec<(&'static str, Builder)> {
     vec![
         ("state_machine", state_machine_cases),
+        ("allowed_everywhere", allowed_everywhere_cases),
         ("unsupported", unsupported_cases),
         ("null_component", null_component_cases),
         ("null_arguments", null_argument_cases),
@@ -2256,22 +2330,43 @@ fn run_category(name: &str) {
 fn catalogue_size() {
     let mut total = 0;
     let mut lines = String::new();
+    let mut listing = String::new();
     for (label, build) in catalogue() {
-        let n = build().len();
-        total += n;
-        let _ = writeln!(lines, "  {label}: {n}");
+        let cases = build();
+        total += cases.len();
+        let _ = writeln!(lines, "  {label}: {}", cases.len());
+        for c in &cases {
+            let _ = writeln!(listing, "{} -> {}", c.describe(), c.expect);
+        }
     }
     // + 1 for the foreign-pointer case and 1 for the NULL-logger case, run in their own tests.
     total += 2;
-    println!(
-        "misuse catalogue: {total} cases\n{lines}  foreign_state_pointer: 1\n  null_logger: 1"
+    let _ = writeln!(
+        listing,
+        "[foreign_state_pointer] fmi2SetFMUstate(never-issued pointers) -> fmi2Error"
     );
+    let _ = writeln!(
+        listing,
+        "[null_logger] fmi2Instantiate(functions->logger = NULL) -> NULL or usable"
+    );
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("misuse_catalogue.txt");
+    std::fs::write(&path, &listing).expect("write the catalogue listing");
+    println!(
+        "misuse catalogue: {total} cases (listed in {})\n{lines}  foreign_state_pointer: 1\n  null_logger: 1",
+        path.display()
+    );
+    assert_eq!(listing.lines().count(), total);
     assert!(total > 500, "the catalogue shrank to {total} cases");
 }
 
 #[test]
 fn misuse_state_machine() {
     run_category("state_machine");
+}
+
+#[test]
+fn misuse_allowed_everywhere() {
+    run_category("allowed_everywhere");
 }
 
 #[test]

@@ -322,68 +322,9 @@ getter!(fmi2GetBoolean, fmi2Boolean, get_boolean);
 setter!(fmi2SetReal, fmi2Real, set_real);
 setter!(fmi2SetInteger, fmi2Integer, set_integer);
 
-#[unsafe(no_mangle)]
-/// fmi2SetBoolean (the only Boolean variable is an output).
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> i32 {
-    const F: &str = "fmi2SetBoolean";
-    with_instance(c, F, |inst| {
-        let vrs = match unsafe { slice(vr, nvr, "vr") } {
-            Ok(v) => v,
-            Err(m) => return inst.fail(F, &m),
-        };
-        if let Err(m) = unsafe { slice(value, nvr, "value") } {
-            return inst.fail(F, &m);
-        }
-        inst.set_boolean(vrs)
-    })
-}
-
-#[unsafe(no_mangle)]
-/// fmi2GetString (no String variables).
-pub unsafe extern "C" fn fmi2GetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> i32 {
-    const F: &str = "fmi2GetString";
-    with_instance(c, F, |inst| {
-        let vrs = match unsafe { slice(vr, nvr, "vr") } {
-            Ok(v) => v,
-            Err(m) => return inst.fail(F, &m),
-        };
-        if let Err(m) = unsafe { slice_mut(value, nvr, "value") } {
-            return inst.fail(F, &m);
-        }
-        inst.get_string(vrs)
-    })
-}
-
-#[unsafe(no_mangle)]
-/// fmi2SetString (no String variables).
-pub unsafe extern "C" fn fmi2SetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> i32 {
-    const F: &str = "fmi2SetString";
-    with_instance(c, F, |inst| {
-        let vrs = match unsafe { slice(vr, nvr, "vr") } {
-            Ok(v) => v,
-            Err(m) => return inst.fail(F, &m),
-        };
-        if let Err(m) = unsafe { slice(value, nvr, "value") } {
-            return inst.fail(F, &m);
-        }
-        inst.set_string(vrs)
-    })
-}
+setter!(fmi2SetBoolean, fmi2Boolean, set_boolean);
+getter!(fmi2GetString, fmi2String, get_string);
+setter!(fmi2SetString, fmi2String, set_string);
 
 /// The snapshot behind an FMU state pointer, if this instance handed it out and it is alive.
 unsafe fn snapshot<'a>(inst: &Instance, s: fmi2FMUstate) -> Option<&'a mut Snapshot> {

@@ -437,7 +437,7 @@ impl Instance {
     }
 
     /// fmi2GetString: this model has no String variable, so any value reference is unknown.
-    pub fn get_string(&mut self, vrs: &[u32]) -> Outcome {
+    pub fn get_string(&mut self, vrs: &[u32], _values: &mut [*const std::ffi::c_char]) -> Outcome {
         const F: &str = "fmi2GetString";
         if let Err(s) = self.allowed(F, sm::GET) {
             return s;
@@ -452,7 +452,7 @@ impl Instance {
     }
 
     /// fmi2SetString: no String variable.
-    pub fn set_string(&mut self, vrs: &[u32]) -> Outcome {
+    pub fn set_string(&mut self, vrs: &[u32], _values: &[*const std::ffi::c_char]) -> Outcome {
         const F: &str = "fmi2SetString";
         if let Err(s) = self.allowed(F, sm::SET) {
             return s;
@@ -498,6 +498,9 @@ impl Instance {
             }
             if !value.is_finite() {
                 return self.fail(F, &format!("{} = {value} is not a finite number", var.name));
+            }
+            if let Err(m) = within_declared_bounds(var, *value) {
+                return self.fail(F, &m);
             }
             let status = match b {
                 Binding::RealParam(id) => self.set_real_parameter(F, var, id, *value),
@@ -571,6 +574,9 @@ impl Instance {
             let Binding::IntParam(id) = b else {
                 return self.fail(F, &format!("'{}' cannot be set", var.name));
             };
+            if let Err(m) = within_declared_bounds(var, f64::from(*value)) {
+                return self.fail(F, &m);
+            }
             let mut p = self.model.params.clone();
             if let Err(m) = bindings::set_int_param(&mut p, var, id, *value) {
                 return self.fail(F, &m);
@@ -585,7 +591,7 @@ impl Instance {
     }
 
     /// fmi2SetBoolean: the only Boolean is an output.
-    pub fn set_boolean(&mut self, vrs: &[u32]) -> Outcome {
+    pub fn set_boolean(&mut self, vrs: &[u32], _values: &[i32]) -> Outcome {
         const F: &str = "fmi2SetBoolean";
         if let Err(s) = self.allowed(F, sm::SET) {
             return s;
@@ -772,6 +778,28 @@ impl Instance {
     }
 }
 
+/// Checks `value` against the `min`/`max` that modelDescription.xml declares for `var` (the
+/// physics validation then applies its own, stricter, rules).
+fn within_declared_bounds(var: &Variable, value: f64) -> Result<(), String> {
+    let below = var.min.is_some_and(|m| value < m);
+    let above = var.max.is_some_and(|m| value > m);
+    if below || above {
+        let lo = var
+            .min
+            .map(|m| format!("{m}"))
+            .unwrap_or_else(|| "-inf".into());
+        let hi = var
+            .max
+            .map(|m| format!("{m}"))
+            .unwrap_or_else(|| "inf".into());
+        return Err(format!(
+            "{} = {value} is outside its declared range [{lo}, {hi}]",
+            var.name
+        ));
+    }
+    Ok(())
+}
+
 /// Magic bytes of a serialised FMU state.
 pub const SERIAL_MAGIC: &[u8; 8] = b"LRQCSTAT";
 /// Version of the serialised format.
@@ -809,21 +837,7 @@ fn set_int_params(p: &mut Params, values: &[i32]) -> Result<(), String> {
 }
 
 fn state_from_bits(bits: u32) -> Result<ModelState, String> {
-    use ModelState::*;
-    [
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepInProgress,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-        Fatal,
-    ]
-    .into_iter()
-    .find(|s| *s as u32 == bits)
-    .ok_or_else(|| format!("unknown FMI state {bits}"))
+    ModelState::from_bits(bits).ok_or_else(|| format!("unknown FMI state {bits}"))
 }
 
 /// FNV-1a, 64 bit: the checksum of serialised states.

@@ -37,8 +37,8 @@ const fn mask(states: &[ModelState]) -> u32 {
     m
 }
 
-/// Every state.
-pub const ANY: u32 = mask(&[
+/// Every state, in the order of their bits.
+pub const ALL: [ModelState; 9] = [
     Instantiated,
     InitializationMode,
     StepComplete,
@@ -48,7 +48,10 @@ pub const ANY: u32 = mask(&[
     Terminated,
     Error,
     Fatal,
-]);
+];
+
+/// Every state.
+pub const ANY: u32 = mask(&ALL);
 /// fmi2SetupExperiment, fmi2EnterInitializationMode.
 pub const SETUP: u32 = mask(&[Instantiated]);
 /// fmi2ExitInitializationMode.
@@ -82,6 +85,11 @@ pub const CANCEL_STEP: u32 = mask(&[StepInProgress]);
 pub const DEBUG_LOGGING: u32 = ANY & !(Fatal as u32);
 
 impl ModelState {
+    /// The state whose bit is `bits`, if any.
+    pub fn from_bits(bits: u32) -> Option<ModelState> {
+        ALL.into_iter().find(|s| *s as u32 == bits)
+    }
+
     /// True if this state is in `mask`.
     pub fn is_in(self, mask: u32) -> bool {
         self as u32 & mask != 0
