@@ -456,6 +456,9 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         if size.is_null() {
             return inst.fail(F, "argument 'size' is NULL");
         }
+        if state.is_null() {
+            return inst.fail(F, "argument 'FMUstate' is NULL");
+        }
         let Some(snap) = (unsafe { snapshot(inst, state) }) else {
             return inst.fail(
                 F,
@@ -480,6 +483,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     with_instance(c, F, |inst| {
         if let Err(s) = inst.allowed(F, sm::RESET) {
             return s;
+        }
+        if state.is_null() {
+            return inst.fail(F, "argument 'FMUstate' is NULL");
         }
         let Some(snap) = (unsafe { snapshot(inst, state) }) else {
             return inst.fail(
