@@ -29,12 +29,31 @@ impl fmt::Display for ParamError {
         write!(
             f,
             "{} = {} is out of range (allowed: {})",
-            self.name, self.value, self.allowed
+            self.name,
+            Number(self.value),
+            self.allowed
         )
     }
 }
 
 impl std::error::Error for ParamError {}
+
+/// Formats a number for a message: plain for ordinary magnitudes, scientific for very large or
+/// very small ones (so 1e300 does not print as 301 digits).
+#[derive(Clone, Copy, Debug)]
+pub struct Number(pub f64);
+
+impl fmt::Display for Number {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        let a = v.abs();
+        if v.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
 
 /// Why the physics core could not set up or advance the simulation.
 #[derive(Clone, Debug, PartialEq)]

@@ -130,7 +130,7 @@ impl Default for Params {
             dx_road: 0.01,
             n00: 0.011,
             dx_soil: 0.005,
-            h_max: 5e-4,
+            h_max: 1e-3,
             rms_window: 1.0,
         }
     }
@@ -255,25 +255,27 @@ impl Params {
     /// Checks every parameter; the error names the first offending parameter, its value and the
     /// allowed range. Nothing is clamped.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("r", self.r)?;
-        positive("b", self.b)?;
-        positive("m1", self.m1)?;
-        positive("m2", self.m2)?;
-        positive("k", self.k)?;
-        non_negative("c", self.c)?;
-        positive("g", self.g)?;
-        finite("kc", self.kc)?;
-        finite("kphi", self.kphi)?;
+        // Upper bounds keep every derived quantity (modes, stiffness of the ODE) finite; they
+        // are far outside any rover.
+        within("r", self.r, 0.01, 5.0)?;
+        within("b", self.b, 0.01, 5.0)?;
+        within("m1", self.m1, 0.01, 1e6)?;
+        within("m2", self.m2, 0.01, 1e6)?;
+        within("k", self.k, 1.0, 1e8)?;
+        within("c", self.c, 0.0, 1e7)?;
+        within("g", self.g, 0.01, 100.0)?;
+        within("kc", self.kc, -1e9, 1e9)?;
+        within("kphi", self.kphi, 0.0, 1e10)?;
         finite("n", self.n)?;
         if !(self.n > 0.0 && self.n <= 2.0) {
             return Err(ParamError::new("n", self.n, "0 < n <= 2"));
         }
-        non_negative("cohesion", self.cohesion)?;
+        within("cohesion", self.cohesion, 0.0, 1e7)?;
         finite("phi", self.phi)?;
         if !(self.phi >= 0.0 && self.phi < std::f64::consts::FRAC_PI_2) {
             return Err(ParamError::new("phi", self.phi, "0 <= phi < pi/2 rad"));
         }
-        positive("K", self.shear_k)?;
+        within("K", self.shear_k, 1e-5, 10.0)?;
         non_negative("c1", self.c1)?;
         non_negative("c2", self.c2)?;
         let c12 = self.c1 + self.c2;
@@ -284,12 +286,13 @@ impl Params {
                 format!("0 <= c1 + c2 < 1 (c1 = {}, c2 = {})", self.c1, self.c2),
             ));
         }
-        positive("K_e", self.k_e)?;
-        non_negative("c_s", self.c_s)?;
-        positive("kt", self.kt)?;
-        non_negative("zeta_t", self.zeta_t)?;
+        within("K_e", self.k_e, 1e3, 1e12)?;
+        within("c_s", self.c_s, 0.0, 1e7)?;
+        within("kt", self.kt, 100.0, 1e10)?;
+        within("zeta_t", self.zeta_t, 0.0, 10.0)?;
         if self.road_class == RoadClass::Custom {
             positive("Gd_n0", self.gd_n0)?;
+            within("Gd_n0", self.gd_n0, 0.0, 1.0)?;
             within("w", self.w, 0.5, 4.0)?;
             if self.w != 2.0 && matches!(self.road_method, RoadMethod::Ar1 | RoadMethod::TimeFilter)
             {
@@ -380,20 +383,27 @@ mod tests {
     fn every_rule_names_parameter_value_and_range() {
         type Case = (fn(&mut Params), &'static str, &'static str);
         let cases: Vec<Case> = vec![
-            (|p| p.r = 0.0, "r = 0 is out of range", "r > 0"),
-            (|p| p.b = -0.1, "b = -0.1", "b > 0"),
-            (|p| p.m1 = 0.0, "m1 = 0", "m1 > 0"),
-            (|p| p.m2 = -15.0, "m2 = -15", "m2 > 0"),
-            (|p| p.k = 0.0, "k = 0", "k > 0"),
-            (|p| p.c = -1.0, "c = -1", "c >= 0"),
-            (|p| p.g = 0.0, "g = 0", "g > 0"),
+            (|p| p.r = 0.0, "r = 0 is out of range", "0.01 <= r <= 5"),
+            (|p| p.b = -0.1, "b = -0.1", "0.01 <= b <= 5"),
+            (|p| p.m1 = 0.0, "m1 = 0", "0.01 <= m1 <= 1000000"),
+            (|p| p.m2 = -15.0, "m2 = -15", "0.01 <= m2 <= 1000000"),
+            (|p| p.k = 0.0, "k = 0", "1 <= k <= 100000000"),
+            (|p| p.c = -1.0, "c = -1", "0 <= c <= 10000000"),
+            (|p| p.g = 0.0, "g = 0", "0.01 <= g <= 100"),
             (|p| p.kc = f64::NAN, "kc = NaN", "a finite number"),
             (|p| p.kphi = f64::INFINITY, "kphi = inf", "a finite number"),
+            (|p| p.kphi = -1.0, "kphi = -1", "0 <= kphi <= 10000000000"),
+            (|p| p.m1 = 1e300, "m1 = 1e300", "0.01 <= m1 <= 1000000"),
+            (|p| p.k = 1e-50, "k = 1e-50", "1 <= k <= 100000000"),
             (|p| p.n = 0.0, "n = 0", "0 < n <= 2"),
             (|p| p.n = 2.5, "n = 2.5", "0 < n <= 2"),
-            (|p| p.cohesion = -1.0, "cohesion = -1", "cohesion >= 0"),
+            (
+                |p| p.cohesion = -1.0,
+                "cohesion = -1",
+                "0 <= cohesion <= 10000000",
+            ),
             (|p| p.phi = 2.0, "phi = 2", "0 <= phi < pi/2"),
-            (|p| p.shear_k = 0.0, "K = 0", "K > 0"),
+            (|p| p.shear_k = 0.0, "K = 0", "0.00001 <= K <= 10"),
             (|p| p.c1 = -0.1, "c1 = -0.1", "c1 >= 0"),
             (|p| p.c2 = -0.1, "c2 = -0.1", "c2 >= 0"),
             (
@@ -404,10 +414,10 @@ mod tests {
                 "c1 + c2 = 1",
                 "0 <= c1 + c2 < 1",
             ),
-            (|p| p.k_e = 0.0, "K_e = 0", "K_e > 0"),
-            (|p| p.c_s = -2.0, "c_s = -2", "c_s >= 0"),
-            (|p| p.kt = 0.0, "kt = 0", "kt > 0"),
-            (|p| p.zeta_t = -0.1, "zeta_t = -0.1", "zeta_t >= 0"),
+            (|p| p.k_e = 0.0, "K_e = 0", "1000 <= K_e <= 1000000000000"),
+            (|p| p.c_s = -2.0, "c_s = -2", "0 <= c_s <= 10000000"),
+            (|p| p.kt = 0.0, "kt = 0", "100 <= kt <= 10000000000"),
+            (|p| p.zeta_t = -0.1, "zeta_t = -0.1", "0 <= zeta_t <= 10"),
             (
                 |p| {
                     p.road_class = RoadClass::Custom;

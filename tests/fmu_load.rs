@@ -303,7 +303,7 @@ fn million_steps(contact: &str) {
                 inst.logs()
             );
             k += 1;
-            if k % 10_000 == 0 {
+            if k.is_multiple_of(10_000) {
                 let y = inst.get_real(&[y1]).expect("fmi2GetReal y1")[0];
                 assert!(y.is_finite(), "{contact}: y1 = {y} after {k} steps");
             }

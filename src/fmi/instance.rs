@@ -7,7 +7,7 @@ use super::logger::{LOG_CALLS, LOG_DISCARD, LOG_EVENTS, Logger};
 use super::state_machine::{self as sm, ModelState};
 use super::types::Status;
 use crate::codec::{ByteReader, ByteWriter};
-use crate::error::SimError;
+use crate::error::{Number, SimError};
 use crate::model_description::{self as md, BaseKind, Variable};
 use crate::params::{Inputs, Params};
 use crate::simulation::Simulation;
@@ -716,10 +716,21 @@ impl Instance {
         }
         let mut r = ByteReader::new(payload);
         let state = state_from_bits(r.u32()?)?;
+        if matches!(state, ModelState::StepInProgress | ModelState::Fatal) {
+            return Err(format!("a state in '{}' cannot be restored", state.name()));
+        }
         let start_time = r.f64()?;
         let has_stop = r.u32()? != 0;
         let stop = r.f64()?;
         let terminated = r.u32()? != 0;
+        if !start_time.is_finite() {
+            return Err(format!("startTime {start_time} is not finite"));
+        }
+        if has_stop && !(stop.is_finite() && stop >= start_time) {
+            return Err(format!(
+                "stopTime {stop} is not a finite time >= startTime {start_time}"
+            ));
+        }
         let mut params = Params::default();
         let nreal = r.u32()? as usize;
         if nreal != bindings::REAL_PARAM_NAMES.len() {
@@ -728,8 +739,16 @@ impl Instance {
                 bindings::REAL_PARAM_NAMES.len()
             ));
         }
-        for id in 0..nreal {
-            bindings::set_real_param(&mut params, id, r.f64()?);
+        for (id, name) in bindings::REAL_PARAM_NAMES.iter().enumerate() {
+            let v = r.f64()?;
+            let var = md::by_name(name)
+                .map(|(_, var)| var)
+                .ok_or("parameter table mismatch")?;
+            if !v.is_finite() {
+                return Err(format!("parameter {name} = {v} is not finite"));
+            }
+            within_declared_bounds(var, v)?;
+            bindings::set_real_param(&mut params, id, v);
         }
         let nint = r.u32()? as usize;
         let mut ints = Vec::with_capacity(nint.min(16));
@@ -793,8 +812,9 @@ fn within_declared_bounds(var: &Variable, value: f64) -> Result<(), String> {
             .map(|m| format!("{m}"))
             .unwrap_or_else(|| "inf".into());
         return Err(format!(
-            "{} = {value} is outside its declared range [{lo}, {hi}]",
-            var.name
+            "{} = {} is outside its declared range [{lo}, {hi}]",
+            var.name,
+            Number(value)
         ));
     }
     Ok(())

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# valgrind memcheck over the FMU's C ABI (issue 4, items 3 and 4).
+#
+#   bash tests/valgrind.sh            # from anywhere; exits non-zero on any error or leak
+#   VALGRIND_FUZZ_CASES=0 bash tests/valgrind.sh   # skip the fuzz part
+#
+# 1. Builds the test binaries of tests/fmu_state_integrity.rs and tests/fmu_fuzz.rs
+#    (`cargo test --release --no-run`, paths parsed from cargo's JSON messages).
+# 2. Runs `valgrind_lifecycle` once natively: that builds and unpacks the FMU and checks the
+#    test itself passes.
+# 3. Runs `valgrind_lifecycle` under memcheck (instantiate, setup, init, 2000 doSteps,
+#    get/set FMU state, serialise/deserialise, reset, free; soil and soil_hysteretic) with the
+#    FMU unpacked in step 2 (LUNAR_TEST_FMU_DIR, so nothing is rebuilt under valgrind).
+# 4. Runs both fuzz properties of tests/fmu_fuzz.rs under memcheck with a few cases
+#    (VALGRIND_FUZZ_CASES, default 12; the properties may fail on FMU bugs they find: only
+#    valgrind's verdict counts here, the test suite reports the property failures).
+#
+# memcheck: --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,
+# so any invalid read/write, use of uninitialised memory, or definitely/indirectly lost block
+# fails the script. Installs valgrind with apt-get when it is missing.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+fuzz_cases="${VALGRIND_FUZZ_CASES:-12}"
+
+if ! command -v valgrind >/dev/null 2>&1; then
+    echo "valgrind.sh: installing valgrind" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq valgrind >/dev/null
+fi
+valgrind --version
+
+json="$(cargo test --release --test fmu_state_integrity --test fmu_fuzz --no-run \
+    --message-format=json)"
+exe_of() {
+    # The "executable" of the compiler-artifact message of test target $1.
+    python3 -c '
+import json, sys
+name = sys.argv[1]
+for line in sys.stdin:
+    try:
+        m = json.loads(line)
+    except ValueError:
+        continue
+    if m.get("reason") == "compiler-artifact" and m.get("executable") \
+            and m["target"]["name"] == name and "test" in m["target"]["kind"]:
+        print(m["executable"])
+' "$1" <<<"$json" | tail -n 1
+}
+lifecycle_exe="$(exe_of fmu_state_integrity)"
+fuzz_exe="$(exe_of fmu_fuzz)"
+for e in "$lifecycle_exe" "$fuzz_exe"; do
+    if [[ -z "$e" || ! -x "$e" ]]; then
+        echo "valgrind.sh: cannot find a test executable in cargo's output" >&2
+        exit 2
+    fi
+done
+echo "lifecycle binary: $lifecycle_exe"
+echo "fuzz binary:      $fuzz_exe"
+
+# Where tests/common/fmu.rs unpacks the FMU for a binary: <target>/tmp/fmu-<binary name>.
+target_dir="$(cargo metadata --format-version 1 --no-deps |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')"
+unpacked() { echo "$target_dir/tmp/fmu-$(basename "$1")"; }
+
+echo "== native run of valgrind_lifecycle (builds and unpacks the FMU)"
+"$lifecycle_exe" valgrind_lifecycle --exact --test-threads=1
+fmu_dir="$(unpacked "$lifecycle_exe")"
+if [[ ! -f "$fmu_dir/modelDescription.xml" ]]; then
+    echo "valgrind.sh: the FMU was not unpacked into $fmu_dir" >&2
+    exit 2
+fi
+
+vg=(valgrind --tool=memcheck --error-exitcode=1 --leak-check=full
+    --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect
+    --track-origins=yes --num-callers=30 --quiet)
+
+echo "== memcheck: valgrind_lifecycle"
+LUNAR_TEST_FMU_DIR="$fmu_dir" "${vg[@]}" \
+    "$lifecycle_exe" valgrind_lifecycle --exact --test-threads=1
+
+if [[ "$fuzz_cases" -gt 0 ]]; then
+    echo "== memcheck: fuzz properties, $fuzz_cases cases each"
+    # The property results are the suite's business; a non-zero exit from the test harness
+    # (101) is tolerated, valgrind's own error exit code (here 99) is not.
+    set +e
+    PROPTEST_CASES="$fuzz_cases" PROPTEST_MAX_SHRINK_ITERS=4 LUNAR_TEST_FMU_DIR="$fmu_dir" \
+        "${vg[@]/--error-exitcode=1/--error-exitcode=99}" \
+        "$fuzz_exe" --test-threads=1 deserialize_never_crashes random_call_sequences
+    rc=$?
+    set -e
+    if [[ $rc -eq 99 ]]; then
+        echo "valgrind.sh: memcheck reported errors or leaks in the fuzz run" >&2
+        exit 1
+    elif [[ $rc -ne 0 && $rc -ne 101 ]]; then
+        echo "valgrind.sh: the fuzz run ended with status $rc (crash?)" >&2
+        exit 1
+    elif [[ $rc -eq 101 ]]; then
+        echo "valgrind.sh: note: a fuzz property failed (an FMU bug, see cargo test --test fmu_fuzz); memcheck is clean"
+    fi
+fi
+echo "valgrind.sh: memcheck clean"
