@@ -196,7 +196,7 @@ pub const VARIABLES: &[Variable] = &[
     Variable::par_real("dx_road", "m", 0.01, "Road grid spacing").display("mm").min(0.0),
     Variable::par_real("n00", "1/m", 0.011, "Road lower cut-off spatial frequency, cycle/m").min(0.0),
     Variable::par_real("dx_soil", "m", 0.005, "Hysteretic soil node spacing").display("mm").min(0.0),
-    Variable::par_real("h_max", "s", 5e-4, "Maximum internal integration step").display("ms").min(0.0),
+    Variable::par_real("h_max", "s", 1e-3, "Maximum internal integration step").display("ms").min(0.0),
     Variable::par_real("rms_window", "s", 1.0, "Running-RMS window (MTVV)").min(0.0),
     // inputs
     Variable::input_real("v", "m/s", 2.7777777777777777, "Forward speed").display("km/h").min(0.0).max(30.0),

@@ -49,6 +49,13 @@ pub const NS: usize = I_AW2 + 8;
 /// The state vector.
 pub type State = [f64; NS];
 
+/// Number of metric integrals (states `I_AW2..NS`): driven by the other states and never read
+/// back by the right-hand side.
+pub const N_INT: usize = NS - I_AW2;
+
+/// Integrands of the metric integrals (the derivatives of the last `N_INT` states of [`State`]).
+pub type Integrands = [f64; N_INT];
+
 /// Constant coefficients of the right-hand side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
@@ -64,6 +71,27 @@ pub struct Coefficients {
     pub weight: f64,
     /// Wheel radius, m.
     pub r: f64,
+    /// `1/m1`, 1/kg.
+    pub inv_m1: f64,
+    /// `1/m2`, 1/kg.
+    pub inv_m2: f64,
+}
+
+impl Coefficients {
+    /// The coefficients for masses `m1`, `m2` kg, suspension `k` N/m and `c` N*s/m, weight
+    /// `weight` N and wheel radius `r` m.
+    pub fn new(m1: f64, m2: f64, k: f64, c: f64, weight: f64, r: f64) -> Coefficients {
+        Coefficients {
+            m1,
+            m2,
+            k,
+            c,
+            weight,
+            r,
+            inv_m1: 1.0 / m1,
+            inv_m2: 1.0 / m2,
+        }
+    }
 }
 
 /// Everything the right-hand side reads besides the state.
@@ -110,45 +138,95 @@ pub fn wheel_state(t: f64, x: &State, inputs: &Inputs) -> WheelState {
     }
 }
 
-/// Right-hand side: writes dx/dt into `dx` and returns the instantaneous quantities.
+/// Right-hand side: writes dx/dt into `dx` and returns the instantaneous quantities (every
+/// field of the contact evaluation, motion resistance included).
 #[inline]
 pub fn derivatives(t: f64, x: &State, env: &mut Environment<'_>, dx: &mut State) -> Instant {
-    let coef = env.coef;
-    let w = wheel_state(t, x, env.inputs);
-    let contact = env.contact.force(coef.r, &w, env.terrain, env.grid);
-    let d = x[Y1] - x[Y2];
-    let dd = x[V1] - x[V2];
-    let spring = coef.k * d + coef.c * dd;
-    let a1 = (env.inputs.f_ext - spring) / coef.m1;
-    let a2 = (spring - coef.weight + contact.fz) / coef.m2;
+    let mut wk = [0.0; WkFilter::ORDER];
+    wk.copy_from_slice(&x[WK..I_AW2]);
+    let s = stage::<true>(t, &[x[Y1], x[V1], x[Y2], x[V2]], x[X], &wk, env);
     dx[Y1] = x[V1];
-    dx[V1] = a1;
+    dx[V1] = s.instant.a1;
     dx[Y2] = x[V2];
-    dx[V2] = a2;
+    dx[V2] = s.instant.a2;
     dx[X] = env.inputs.v;
-    let wk_state: &[f64; WkFilter::ORDER] = x[WK..WK + WkFilter::ORDER]
-        .try_into()
-        .expect("slice of ORDER states");
+    dx[WK..I_AW2].copy_from_slice(&s.wk_rate);
+    dx[I_AW2..].copy_from_slice(&s.integrand);
+    s.instant
+}
+
+/// One evaluation of the right-hand side as the integrator uses it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stage {
+    /// The instantaneous quantities (accelerations y1'' = dv1/dt and y2'' = dv2/dt among them).
+    pub instant: Instant,
+    /// Derivatives of the Wk filter states, m/s^3.
+    pub wk_rate: [f64; WkFilter::ORDER],
+    /// Integrands of the metric integrals (derivatives of the states `I_AW2..NS`).
+    pub integrand: Integrands,
+}
+
+/// Right-hand side at time `t` for the mechanical state `mech = [y1, v1, y2, v2]` (m, m/s),
+/// distance `x` m and Wk filter states `wk`; the other derivatives are the velocities (`dy/dt =
+/// v`, `dX/dt = inputs.v`) and the metric integrals are never read back, so they are not
+/// arguments. `FULL` evaluates every output of the contact (the motion resistance); without it
+/// the resistance is 0 and the rest is bit for bit the same.
+#[inline(always)]
+pub fn stage<const FULL: bool>(
+    t: f64,
+    mech: &[f64; 4],
+    x: f64,
+    wk: &[f64; WkFilter::ORDER],
+    env: &mut Environment<'_>,
+) -> Stage {
+    let coef = env.coef;
+    let [y1, v1, y2, v2] = *mech;
+    let w = WheelState {
+        x,
+        y2,
+        v2,
+        v: env.inputs.v,
+        s: env.inputs.s,
+        t,
+    };
+    let contact = if FULL {
+        env.contact.force(coef.r, &w, env.terrain, env.grid)
+    } else {
+        env.contact.load(coef.r, &w, env.terrain, env.grid)
+    };
+    let d = y1 - y2;
+    let dd = v1 - v2;
+    let spring = coef.k * d + coef.c * dd;
+    let a1 = (env.inputs.f_ext - spring) * coef.inv_m1;
+    let a2 = (spring - coef.weight + contact.fz) * coef.inv_m2;
     let mut wk_rate = [0.0; WkFilter::ORDER];
-    env.wk.derivatives(wk_state, a1, &mut wk_rate);
-    dx[WK..WK + WkFilter::ORDER].copy_from_slice(&wk_rate);
-    let a_w = env.wk.output(wk_state, a1);
+    let a_w = env.wk.derivatives_and_output(wk, a1, &mut wk_rate);
     let aw2 = a_w * a_w;
-    dx[I_AW2] = aw2;
-    dx[I_AW4] = aw2 * aw2;
-    dx[I_A2] = a1 * a1;
-    dx[I_FZ] = contact.fz;
-    dx[I_FZ2] = contact.fz * contact.fz;
-    dx[I_D2] = d * d;
-    let zp = contact.sinkage.max(0.0);
-    dx[I_Z2] = zp * zp;
-    dx[I_AIR] = if contact.in_contact() { 0.0 } else { 1.0 };
-    Instant {
-        contact,
-        a1,
-        a2,
-        a_w,
-        d,
+    // max(sinkage, 0) as a compare-select (NaN gives 0, as f64::max does).
+    let zp = if contact.sinkage > 0.0 {
+        contact.sinkage
+    } else {
+        0.0
+    };
+    Stage {
+        instant: Instant {
+            contact,
+            a1,
+            a2,
+            a_w,
+            d,
+        },
+        wk_rate,
+        integrand: [
+            aw2,
+            aw2 * aw2,
+            a1 * a1,
+            contact.fz,
+            contact.fz * contact.fz,
+            d * d,
+            zp * zp,
+            if contact.in_contact() { 0.0 } else { 1.0 },
+        ],
     }
 }
 
@@ -156,4 +234,262 @@ pub fn derivatives(t: f64, x: &State, env: &mut Environment<'_>, dx: &mut State)
 /// rim into the ground, m; its sign changes at touchdown and lift-off.
 pub fn contact_indicator(instant: &Instant) -> f64 {
     instant.contact.sinkage
+}
+
+/// Earliest time `tau` s in `(tau_min, tau_max)` at which the contact indicator, predicted by
+/// its second-order Taylor polynomial `z + rate*tau + accel*tau^2/2` (m, m/s, m/s^2), crosses
+/// zero; `None` if the prediction keeps its sign there, if `z` is 0 or anything is not finite.
+/// The integrator ends a step there so that touchdown and lift-off, where the contact force has
+/// a singular second derivative (`Fz ~ z^1.5`), fall on a step boundary instead of inside one.
+pub fn predict_crossing(z: f64, rate: f64, accel: f64, tau_min: f64, tau_max: f64) -> Option<f64> {
+    if !(z != 0.0 && z.is_finite() && rate.is_finite() && accel.is_finite()) {
+        return None;
+    }
+    let (a, b, c) = (0.5 * accel, rate, z);
+    let mut best: Option<f64> = None;
+    let mut consider = |tau: f64| {
+        if tau > tau_min && tau < tau_max && best.is_none_or(|t| tau < t) {
+            best = Some(tau);
+        }
+    };
+    if a == 0.0 {
+        if b != 0.0 {
+            consider(-c / b);
+        }
+        return best;
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc.is_nan() || disc < 0.0 {
+        return None;
+    }
+    // Roots q/a and c/q without cancellation.
+    let q = -0.5 * (b + disc.sqrt().copysign(b));
+    if q != 0.0 {
+        consider(q / a);
+        consider(c / q);
+    }
+    best
+}
+
+/// Rate of the suspension's relative-velocity mode, 1/s: the damper alone makes
+/// `w = v1 - v2` decay as `w' = lambda*w + ...` with `lambda = -c*(1/m1 + 1/m2)` (about
+/// -422 rad/s for the defaults, the fastest mode of the quarter car). 0 for c = 0.
+pub fn damper_rate(coef: &Coefficients) -> f64 {
+    -coef.c * (1.0 / coef.m1 + 1.0 / coef.m2)
+}
+
+/// Coefficients of one step of the exponential fourth-order Runge-Kutta scheme of Cox and
+/// Matthews (ETDRK4) for a scalar mode `w' = lambda*w + F(t, state)` over a step `h`: the
+/// linear part `lambda*w` is integrated exactly, `F` with fourth-order weights. With
+/// `z = lambda*h`:
+///
+/// ```text
+/// a  = e^(z/2) w0 + p F1                   (p = (e^(z/2) - 1)/lambda)
+/// b  = e^(z/2) w0 + p F2
+/// c  = e^(z/2) a  + p (2 F3 - F1)
+/// w1 = e^z w0 + h (f1 F1 + 2 f2 (F2 + F3) + f3 F4)
+/// f1 = (-4 - z + e^z (4 - 3z + z^2))/z^3,  f2 = (2 + z + e^z (z - 2))/z^3,
+/// f3 = (-4 - 3z - z^2 + e^z (4 - z))/z^3
+/// ```
+///
+/// For `lambda = 0` these are exactly the weights of classical RK4 (p = h/2, all f = 1/6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EtdCoefficients {
+    /// Mode rate lambda the coefficients are for, 1/s.
+    pub lambda: f64,
+    /// Step h the coefficients are for, s.
+    pub h: f64,
+    /// `e^(z/2)`, -.
+    pub e_half: f64,
+    /// `(e^(z/2) - 1)/lambda` (h/2 for lambda = 0), s.
+    pub p_half: f64,
+    /// `e^z`, -.
+    pub e_full: f64,
+    /// `h*f1`, s.
+    pub w1: f64,
+    /// `2*h*f2`, s.
+    pub w23: f64,
+    /// `h*f3`, s.
+    pub w4: f64,
+}
+
+/// Powers kept in the Taylor series of `phi3` for `|x| <= 1/2` and for `|x| <= 1` (relative
+/// truncation error below 1e-16 in both ranges).
+const PHI3_TERMS: [usize; 2] = [13, 17];
+
+/// `1/(m+3)!` for m = 0 ..= 17: the Taylor coefficients of `phi3(x) = (e^x - 1 - x - x^2/2)/x^3`.
+const PHI3_SERIES: [f64; 18] = {
+    let mut c = [0.0; 18];
+    let mut f = 6.0;
+    let mut m = 0;
+    while m < c.len() {
+        c[m] = 1.0 / f;
+        f *= (m + 4) as f64;
+        m += 1;
+    }
+    c
+};
+
+/// `(phi1(x), phi2(x), phi3(x), e^x)` for `|x| <= 1`, with `phi_k(x) = 1/k! + x*phi_{k+1}(x)`
+/// from the series of `phi3` (no cancellation, no libm call).
+#[inline]
+fn phi_functions(x: f64) -> (f64, f64, f64, f64) {
+    let terms = PHI3_TERMS[usize::from(x.abs() > 0.5)];
+    let mut p3 = 0.0;
+    for c in PHI3_SERIES[..=terms].iter().rev() {
+        p3 = p3 * x + c;
+    }
+    let p2 = 0.5 + x * p3;
+    let p1 = 1.0 + x * p2;
+    (p1, p2, p3, 1.0 + x * p1)
+}
+
+impl EtdCoefficients {
+    /// The coefficients for mode rate `lambda` 1/s (<= 0) and step `h` s (> 0). For
+    /// `|lambda*h| <= 1` from the Taylor series of the phi functions (`f1 = phi1 - 3 phi2 +
+    /// 4 phi3`, `f2 = phi2 - 2 phi3`, `f3 = 4 phi3 - phi2`: no cancellation, no libm call),
+    /// the closed forms beyond.
+    pub fn new(lambda: f64, h: f64) -> EtdCoefficients {
+        let z = lambda * h;
+        let (e_half, phi_half, e_full, f1, f2, f3) = if z.abs() <= 1.0 {
+            let (q1, _, _, e_h) = phi_functions(0.5 * z);
+            let (p1, p2, p3, e) = phi_functions(z);
+            (
+                e_h,
+                q1,
+                e,
+                p1 - 3.0 * p2 + 4.0 * p3,
+                p2 - 2.0 * p3,
+                4.0 * p3 - p2,
+            )
+        } else {
+            let e_h = (0.5 * z).exp();
+            let phi = (0.5 * z).exp_m1() / (0.5 * z);
+            let e = z.exp();
+            let z3 = z * z * z;
+            (
+                e_h,
+                phi,
+                e,
+                (-4.0 - z + e * (4.0 - 3.0 * z + z * z)) / z3,
+                (2.0 + z + e * (z - 2.0)) / z3,
+                (-4.0 - 3.0 * z - z * z + e * (4.0 - z)) / z3,
+            )
+        };
+        EtdCoefficients {
+            lambda,
+            h,
+            e_half,
+            p_half: 0.5 * h * phi_half,
+            e_full,
+            w1: h * f1,
+            w23: 2.0 * h * f2,
+            w4: h * f3,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_of_linear_and_quadratic_predictions() {
+        // Linear: z = -1e-3 + 2 tau crosses at 0.5 ms.
+        let t = predict_crossing(-1e-3, 2.0, 0.0, 0.0, 1e-3).expect("crossing");
+        assert!((t - 5e-4).abs() < 1e-18, "{t}");
+        // Free fall onto the ground: z = -1e-4 + 0.05 tau + 0.5*1.62 tau^2.
+        let (z, r, a) = (-1e-4, 0.05, 1.62);
+        let t = predict_crossing(z, r, a, 0.0, 0.01).expect("touchdown");
+        assert!((z + r * t + 0.5 * a * t * t).abs() < 1e-18, "{t}");
+        let exact = (-r + (r * r - 2.0 * a * z).sqrt()) / a;
+        assert!((t / exact - 1.0).abs() < 1e-12, "{t} vs {exact}");
+        // Lift-off in contact: z = 2e-5 - 0.1 tau + 50 tau^2 first crosses at the smaller root.
+        let t = predict_crossing(2e-5, -0.1, 100.0, 0.0, 1.0).expect("lift-off");
+        let first = (0.1 - (0.01f64 - 4.0 * 50.0 * 2e-5).sqrt()) / 100.0;
+        assert!((t / first - 1.0).abs() < 1e-12, "{t} vs {first}");
+    }
+
+    #[test]
+    fn crossing_respects_bounds_and_degenerate_cases() {
+        // Receding from the ground: no crossing.
+        assert_eq!(predict_crossing(-1e-3, -1.0, 0.0, 0.0, 1.0), None);
+        // The parabola turns before reaching zero.
+        assert_eq!(predict_crossing(-1e-3, 0.01, -1.0, 0.0, 1.0), None);
+        // Crossing at 0.5 ms lies outside (0, 0.4 ms) and inside (0.6 ms, 1 ms) it is too late.
+        assert_eq!(predict_crossing(-1e-3, 2.0, 0.0, 0.0, 4e-4), None);
+        assert_eq!(predict_crossing(-1e-3, 2.0, 0.0, 6e-4, 1e-3), None);
+        // On the indicator's zero, or with non-finite data: nothing to predict.
+        assert_eq!(predict_crossing(0.0, 2.0, 0.0, 0.0, 1.0), None);
+        assert_eq!(predict_crossing(-1e-3, f64::NAN, 0.0, 0.0, 1.0), None);
+        assert_eq!(predict_crossing(f64::INFINITY, -1.0, 0.0, 0.0, 1.0), None);
+    }
+
+    #[test]
+    fn etd_weights_reduce_to_rk4_without_damping() {
+        let h = 1e-3;
+        let c = EtdCoefficients::new(0.0, h);
+        assert_eq!(c.e_half, 1.0);
+        assert_eq!(c.e_full, 1.0);
+        assert_eq!(c.p_half, 0.5 * h);
+        assert!((c.w1 - h / 6.0).abs() < 1e-19 && (c.w4 - h / 6.0).abs() < 1e-19);
+        assert!((c.w23 - h / 3.0).abs() < 1e-19);
+    }
+
+    /// ETDRK4 weights straight from their closed forms (trustworthy only where
+    /// |z| is large enough for the cancellation to be harmless).
+    fn closed_form(lambda: f64, h: f64) -> [f64; 6] {
+        let z = lambda * h;
+        let e = z.exp();
+        let z3 = z * z * z;
+        [
+            (0.5 * z).exp(),
+            (0.5 * z).exp_m1() / lambda,
+            e,
+            h * (-4.0 - z + e * (4.0 - 3.0 * z + z * z)) / z3,
+            2.0 * h * (2.0 + z + e * (z - 2.0)) / z3,
+            h * (-4.0 - 3.0 * z - z * z + e * (4.0 - z)) / z3,
+        ]
+    }
+
+    #[test]
+    fn etd_series_matches_closed_forms() {
+        let lambda = -421.9;
+        for h in [4e-4, 1e-3, 1.5e-3, 2.37e-3, 2.4e-3, 5e-3] {
+            let c = EtdCoefficients::new(lambda, h);
+            let got = [c.e_half, c.p_half, c.e_full, c.w1, c.w23, c.w4];
+            let want = closed_form(lambda, h);
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g / w - 1.0).abs() < 1e-11, "h = {h}: {got:?} vs {want:?}");
+            }
+        }
+        // Tiny steps: the weights tend to RK4's, relative to h.
+        let c = EtdCoefficients::new(lambda, 1e-9);
+        assert!((c.w1 / 1e-9 - 1.0 / 6.0).abs() < 1e-6 && (c.p_half / 0.5e-9 - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn etd_is_exact_for_constant_forcing() {
+        // w' = lambda*w + F with F constant: w(h) = e^z w0 + (e^z - 1)/lambda F, and the
+        // half-step stage is exact too.
+        let (lambda, f, w0) = (-421.9, 3.7, 0.25);
+        for h in [1e-4, 1e-3, 3e-3, 1e-2] {
+            let c = EtdCoefficients::new(lambda, h);
+            // F2 and F3 each carry the weight w23.
+            let w1 = c.e_full * w0 + (c.w1 + 2.0 * c.w23 + c.w4) * f;
+            let exact = (lambda * h).exp() * w0 + (lambda * h).exp_m1() / lambda * f;
+            assert!((w1 - exact).abs() < 1e-14, "h = {h}: {w1} vs {exact}");
+            let half = c.e_half * w0 + c.p_half * f;
+            let exact = (0.5 * lambda * h).exp() * w0 + (0.5 * lambda * h).exp_m1() / lambda * f;
+            assert!((half - exact).abs() < 1e-14, "h = {h}: {half} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn damper_rate_of_the_defaults() {
+        let c = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
+        assert!((damper_rate(&c) + 5753.0 * (1.0 / 150.0 + 1.0 / 15.0)).abs() < 1e-9);
+        assert!((damper_rate(&c) + 421.9).abs() < 0.1);
+        assert_eq!(c.inv_m1, 1.0 / 150.0);
+    }
 }

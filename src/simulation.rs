@@ -1,24 +1,59 @@
 //! The simulation: initial static equilibrium, time stepping and outputs.
 //!
 //! # Time stepping
-//! Classical fourth-order Runge-Kutta on a fixed grid `t_k = t0 + k*h_max` that belongs to the
-//! model, not to the master: `advance(t, h)` takes grid steps and, where `t + h` is not a grid
-//! point, a final partial step that lands exactly on `t + h`; the next call first completes the
-//! grid interval. Communication points that lie on the grid (1 ms and 20 ms slices of the
-//! default 0.5 ms grid) therefore give identical grid states, and off-grid points differ only by
-//! the local error of one partial step.
+//! Fixed internal steps on a grid `t_k = t0 + k*h_max` that belongs to the model, not to the
+//! master: `advance(t, h)` takes grid steps and, where `t + h` is not a grid point, a final
+//! partial step that lands exactly on `t + h`; the next call first completes the grid interval.
+//! Communication points that lie on the grid (1 ms and 20 ms slices of the default 1 ms grid)
+//! therefore give identical grid states, and off-grid points differ only by the local error of
+//! one partial step. A step also ends early, deterministically from the state alone:
+//!
+//! - where the wheel crosses a slope break of the piecewise-linear road (a node of the AR(1)
+//!   road or of the rigid envelope), so that the scheme keeps its order on a C0 road; not where
+//!   the contact force cannot feel the break (a wheel flying over it, or the hysteretic soil
+//!   without soil damping, whose force comes from its own node grid);
+//! - at a touchdown or lift-off predicted from the contact indicator's second-order Taylor
+//!   polynomial (`dynamics::predict_crossing`): the force's singular second derivative there
+//!   (`Fz ~ z^1.5` on soil, a kink on the rigid road) then falls on a step boundary.
+//!
+//! The scheme is classical fourth-order Runge-Kutta for every state but one: the relative
+//! velocity `w = v1 - v2`, whose linear part is the suspension damper's `w' = lambda*w + ...`,
+//! `lambda = -c*(1/m1 + 1/m2)` (-422 rad/s for the defaults, the fastest mode of the quarter
+//! car), takes the exponential RK4 weights of Cox and Matthews (ETDRK4, same four stages;
+//! `dynamics::EtdCoefficients`), which integrate that linear part exactly. With c = 0 the
+//! weights are those of RK4. The metric integrals, which nothing depends on, get RK4's
+//! weights on the stage integrands (Simpson's rule), which is what RK4 does to them.
+//!
+//! Why `h_max` = 1 ms by default (it was 0.5 ms with plain RK4): 1 ms is the largest step
+//! that divides the 1 ms communication step, and it halves the work. RMS error of a1 on the
+//! default scenario against a run at `h_max/16` (`src/bin/bench.rs`), relative to its RMS:
+//!
+//! | scheme | 0.5 ms, 20 s | 0.5 ms, 100 s | 1 ms, 20 s | 1 ms, 100 s |
+//! |---|---|---|---|---|
+//! | plain RK4, road nodes only (before) | 3.1e-6 | 3.8e-5 | 3.0e-5 | - |
+//! | this scheme | 6.6e-7 | 7.3e-6 | 1.5e-6 | 2.3e-5 |
+//!
+//! With plain RK4 the error came mostly from the damper mode (|lambda*h| = 0.42 at 1 ms),
+//! excited at every road node while in contact, and from steps containing a touchdown. Over
+//! 100 s a few hard touchdowns after long flights (up to 1.4 m/s) dominate at either step:
+//! there the error still falls only about as h^2 (open). Set `h_max` = 0.5 ms where an error
+//! below 1e-5 over long runs matters more than speed (about 0.6 times the throughput). The
+//! hysteretic soil's error is second order (its force has a kink at every node entering or
+//! leaving contact): 1.6e-4 at 0.5 ms, 7.1e-4 at 1 ms.
 //!
 //! Why not an embedded adaptive scheme: the contact force is not smooth (touchdown and lift-off
-//! many times a second, `Fz ~ z^1.5` on soil, a damped penalty on the rigid road, the plastic
-//! memory of the hysteretic soil), so an error-controlled method would reject steps at every
-//! event and its step sequence, hence its result, would depend on where the master cuts time.
-//! The fastest eigenvalues (about -420 rad/s on soil, the 100 Hz Wk low-pass, the 54 Hz wheel
-//! hop on the rigid road) keep `|lambda*h| < 0.35` at 0.5 ms, well inside RK4's stability region,
-//! and the benchmark (`cargo bench`) measures the error against a converged reference run.
+//! many times a second, the damped penalty of the rigid road, the plastic memory of the
+//! hysteretic soil), so an error-controlled method would reject steps at every event and its
+//! step sequence, hence its result, would depend on where the master cuts time. The fastest
+//! eigenvalues left to RK4 (the 100 Hz Wk low-pass, the 54 Hz wheel hop on the rigid road)
+//! keep `|lambda*h| < 0.65` at 1 ms, well inside RK4's stability region, and the benchmark
+//! (`src/bin/bench.rs`) measures the error against a converged reference run.
 
 use crate::codec::{ByteReader, ByteWriter};
 use crate::contact::{Contact, ContactForce};
-use crate::dynamics::{self, Coefficients, Environment, Instant, NS, State};
+use crate::dynamics::{
+    self, Coefficients, Environment, EtdCoefficients, Instant, N_INT, NS, Stage, State,
+};
 use crate::error::SimError;
 use crate::metrics::{RunningRms, WkFilter};
 use crate::modal::{self, Mode};
@@ -26,6 +61,102 @@ use crate::outputs::{N_OUTPUTS, Outputs};
 use crate::params::{ContactModel, Inputs, Params};
 use crate::terrain::{Terrain, TimeGrid};
 use crate::terramechanics::LoadLaw;
+
+/// End internal steps at predicted touchdown and lift-off (see the module documentation).
+const EVENT_LOCATION: bool = true;
+
+/// Length of the first steps after a touchdown, as a fraction of `h_max`: there
+/// `Fz ~ (t - t_c)^1.5`, whose derivatives blow up at `t_c`, so the steps are graded: none
+/// longer than the time since touchdown (estimated as `z/z'`), down to this length. (Grading
+/// the approach to lift-off the same way made the benchmark error larger, not smaller: the
+/// quadratic prediction of a lift-off in contact is too rough to grade by.)
+const EVENT_GRADING: f64 = 0.25;
+
+/// Predicted contact changes closer than this fraction of `h_max` to a step's start or end do
+/// not split it (the singularity then lies at the step boundary already, to that fraction).
+const EVENT_MIN_STEP: f64 = 1e-3;
+
+/// The mechanical state in the coordinates that separate the damper's fast mode:
+/// `[y1, vc, y2, w]` with the centre-of-mass velocity `vc = (m1*v1 + m2*v2)/(m1 + m2)`, which
+/// the suspension does not change, and the relative velocity `w = v1 - v2`, which the damper
+/// alone makes decay at the rate `lambda = -c*(1/m1 + 1/m2)`.
+#[derive(Clone, Copy, Debug)]
+struct VelocityModes {
+    /// `m2/(m1 + m2)`: `v1 = vc + mu1*w`, -.
+    mu1: f64,
+    /// `m1/(m1 + m2)`: `v2 = vc - mu2*w`, -.
+    mu2: f64,
+    /// Damper mode rate, 1/s.
+    lambda: f64,
+}
+
+/// Slot of `w` in the modal mechanical state.
+const W: usize = 3;
+
+impl VelocityModes {
+    fn new(coef: &Coefficients, lambda: f64) -> VelocityModes {
+        let m = coef.m1 + coef.m2;
+        VelocityModes {
+            mu1: coef.m2 / m,
+            mu2: coef.m1 / m,
+            lambda,
+        }
+    }
+
+    /// `[y1, v1, y2, v2]` to `[y1, vc, y2, w]`.
+    #[inline(always)]
+    fn modal(&self, [y1, v1, y2, v2]: [f64; 4]) -> [f64; 4] {
+        [y1, self.mu2 * v1 + self.mu1 * v2, y2, v1 - v2]
+    }
+
+    /// `[y1, vc, y2, w]` to `[y1, v1, y2, v2]`.
+    #[inline(always)]
+    fn physical(&self, [y1, vc, y2, w]: [f64; 4]) -> [f64; 4] {
+        [y1, vc + self.mu1 * w, y2, vc - self.mu2 * w]
+    }
+
+    /// Modal derivatives at the physical stage state `x` with accelerations `a1`, `a2` m/s^2,
+    /// with the linear damper term `lambda*w` taken out of the rate of `w` (ETDRK4 integrates
+    /// it exactly).
+    #[inline(always)]
+    fn forcing(&self, x: &[f64; 4], a1: f64, a2: f64) -> [f64; 4] {
+        let w = x[1] - x[3];
+        [
+            x[1],
+            self.mu2 * a1 + self.mu1 * a2,
+            x[3],
+            (a1 - a2) - self.lambda * w,
+        ]
+    }
+}
+
+/// Relative difference from the grid step below which a step uses the grid step's ETDRK4
+/// coefficients (grid intervals differ from `h_max` by the rounding of `t0 + k*h_max`).
+const GRID_STEP_MATCH: f64 = 1e-12;
+
+/// ETDRK4 coefficients of the damper mode for a step of `h` s: those of the grid step `grid_h`
+/// kept in `cache` (refreshed when the damping changed), others computed on the spot.
+fn etd_for(
+    cache: &mut EtdCoefficients,
+    coef: &Coefficients,
+    grid_h: f64,
+    h: f64,
+) -> EtdCoefficients {
+    let lambda = dynamics::damper_rate(coef);
+    if (h - grid_h).abs() <= GRID_STEP_MATCH * grid_h {
+        let h = grid_h;
+        if cache.lambda != lambda || cache.h != h {
+            *cache = EtdCoefficients::new(lambda, h);
+        }
+        *cache
+    } else {
+        EtdCoefficients::new(lambda, h)
+    }
+}
+
+/// Clearance m below which a wheel in flight counts as possibly touching down within a step
+/// (covers the error of the quadratic clearance prediction, about jerk*h^3/6 ~ 1e-7 m).
+const FLIGHT_MARGIN: f64 = 1e-5;
 
 /// Results of the static analysis at initialisation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,11 +195,13 @@ pub struct Simulation {
     running: RunningRms,
     running_now: f64,
     peaks: Peaks,
-    now: Instant,
-    /// Derivatives at the current state (the next step's first RK4 stage when reusable).
-    now_rate: State,
-    /// Time at which `now` and `now_rate` were evaluated, s (NaN: not valid).
+    /// The right-hand side at the current state and time (the next step's first stage when
+    /// reusable).
+    now: Stage,
+    /// Time at which `now` was evaluated, s (NaN: not valid).
     now_time: f64,
+    /// ETDRK4 coefficients of the full grid step (derived from the parameters, kept in step).
+    etd_grid: EtdCoefficients,
     statics: Statics,
 }
 
@@ -101,14 +234,14 @@ impl Simulation {
         if !t0.is_finite() {
             return Err(SimError::Step(format!("start time {t0} is not finite")));
         }
-        let coef = Coefficients {
-            m1: params.m1,
-            m2: params.m2,
-            k: params.k,
-            c: params.c,
-            weight: params.weight(),
-            r: params.r,
-        };
+        let coef = Coefficients::new(
+            params.m1,
+            params.m2,
+            params.k,
+            params.c,
+            params.weight(),
+            params.r,
+        );
         let grid = TimeGrid {
             t0,
             h: params.h_max,
@@ -181,9 +314,9 @@ impl Simulation {
             running,
             running_now: 0.0,
             peaks: Peaks::default(),
-            now: Instant::default(),
-            now_rate: [0.0; NS],
+            now: Stage::default(),
             now_time: f64::NAN,
+            etd_grid: EtdCoefficients::new(dynamics::damper_rate(&coef), params.h_max),
             statics,
         };
         sim.refresh_now();
@@ -259,24 +392,13 @@ impl Simulation {
         while target - self.t > snap {
             let k = self.grid.interval_of(self.t);
             let next = self.grid.time(k + 1);
-            let (mut end, mut on_grid) = if next > target + snap {
+            let (end, on_grid) = if next > target + snap {
                 (target, false)
             } else if (next - target).abs() <= snap {
                 (target, true)
             } else {
                 (next, true)
             };
-            // End the step where the wheel crosses a slope break of the road.
-            let v = self.inputs.v;
-            if v > 0.0
-                && let Some(xb) = self.terrain.next_breakpoint(self.x[dynamics::X])
-            {
-                let tb = self.t + (xb - self.x[dynamics::X]) / v;
-                if tb < end - snap {
-                    end = tb;
-                    on_grid = false;
-                }
-            }
             self.step(end, on_grid)?;
         }
         self.t = target;
@@ -284,14 +406,84 @@ impl Simulation {
         Ok(())
     }
 
-    /// One RK4 step from the current time to `end`; `on_grid` when `end` is a grid point.
-    fn step(&mut self, end: f64, on_grid: bool) -> Result<(), SimError> {
+    /// One step from the current time towards `limit` (a grid point when `limit_on_grid`),
+    /// ended earlier where the contact indicator is predicted to cross zero. Classical RK4 for
+    /// every state but the damper mode `w = v1 - v2`, which takes the ETDRK4 weights (the same
+    /// four stages; see the module documentation); the metric integrals by Simpson's rule on
+    /// the stage integrands, which is what RK4 does to states nothing depends on.
+    fn step(&mut self, limit: f64, limit_on_grid: bool) -> Result<(), SimError> {
         let t = self.t;
-        let h = end - t;
         let v = self.inputs.v;
         self.terrain.prepare(t, v, &self.grid);
-        self.contact
-            .prepare(self.coef.r, self.x[dynamics::X], v * h, &mut self.terrain);
+        self.contact.prepare(
+            self.coef.r,
+            self.x[dynamics::X],
+            v * (limit - t),
+            &mut self.terrain,
+        );
+        let x = &self.x;
+        let m0 = [
+            x[dynamics::Y1],
+            x[dynamics::V1],
+            x[dynamics::Y2],
+            x[dynamics::V2],
+        ];
+        let x0 = x[dynamics::X];
+        let mut wk0 = [0.0; WkFilter::ORDER];
+        wk0.copy_from_slice(&x[dynamics::WK..dynamics::I_AW2]);
+        let mut i0 = [0.0; N_INT];
+        i0.copy_from_slice(&x[dynamics::I_AW2..]);
+        // `now` was evaluated at this very state, time and inputs; it serves as the first stage
+        // unless the time-filter road just entered a new interval (its slope changed).
+        let reuse = self.now_time == t && !matches!(self.terrain, Terrain::TimeFilter(_));
+        if !reuse {
+            self.terrain.set_ahead(true);
+            let mut env = self.environment();
+            let s = dynamics::stage::<false>(t, &m0, x0, &wk0, &mut env);
+            self.terrain.set_ahead(false);
+            self.now = s;
+            // Valid for the current state only while it is not advanced (see below).
+            self.now_time = t;
+        }
+        let (mut end, mut on_grid) = (limit, limit_on_grid);
+        // End the step where the wheel crosses a slope break of the road, if the contact feels it.
+        let snap = TimeGrid::SNAP * self.grid.h;
+        if v > 0.0
+            && let Some(xb) = self.terrain.next_breakpoint(x0)
+        {
+            let tb = t + (xb - x0) / v;
+            if tb < end - snap && self.kink_matters(xb, tb - t, end - t) {
+                end = tb;
+                on_grid = false;
+            }
+        }
+        // End it at a predicted touchdown or lift-off, with short steps just after a touchdown
+        // (see `EVENT_GRADING`).
+        if EVENT_LOCATION {
+            let tau_min = EVENT_MIN_STEP * self.grid.h;
+            let graded = EVENT_GRADING * self.grid.h;
+            let c = &self.now.instant;
+            let (z, rate) = (c.contact.sinkage, c.contact.rate);
+            // Just after a touchdown (or within `tau_min` before it, where the located
+            // touchdown fell short by rounding): about `z/rate` s into the contact.
+            if rate > 0.0 && z > -rate * tau_min && z < rate * self.grid.h {
+                let cap = graded.max(z / rate);
+                if cap < (end - t) - snap {
+                    end = t + cap;
+                    on_grid = false;
+                }
+            }
+            if let Some(tau) =
+                dynamics::predict_crossing(z, rate, -c.a2, tau_min, (end - t) - tau_min)
+            {
+                end = t + tau;
+                on_grid = false;
+            }
+        }
+        let h = end - t;
+        let hh = 0.5 * h;
+        let etd = etd_for(&mut self.etd_grid, &self.coef, self.grid.h, h);
+        let modes = VelocityModes::new(&self.coef, etd.lambda);
         let mut env = Environment {
             coef: &self.coef,
             inputs: &self.inputs,
@@ -300,42 +492,81 @@ impl Simulation {
             grid: &self.grid,
             wk: &self.wk,
         };
-        let x0 = self.x;
-        // `now` was evaluated at this very state, time and inputs; it can serve as the first
-        // stage unless the time-filter road just entered a new interval (its slope changed).
-        let reuse = self.now_time == t && !matches!(env.terrain, Terrain::TimeFilter(_));
-        let mut k1 = [0.0; NS];
-        let mut k2 = [0.0; NS];
-        let mut k3 = [0.0; NS];
-        let mut k4 = [0.0; NS];
-        let mut xs = [0.0; NS];
-        let first = if reuse {
-            k1 = self.now_rate;
-            self.now
-        } else {
-            dynamics::derivatives(t, &x0, &mut env, &mut k1)
-        };
-        for i in 0..NS {
-            xs[i] = x0[i] + 0.5 * h * k1[i];
+        let s1 = &self.now;
+        let u0 = modes.modal(m0);
+        let f1 = modes.forcing(&m0, s1.instant.a1, s1.instant.a2);
+        // Stage 2.
+        let mut u2 = [0.0; 4];
+        for i in 0..4 {
+            u2[i] = u0[i] + hh * f1[i];
         }
-        dynamics::derivatives(t + 0.5 * h, &xs, &mut env, &mut k2);
-        for i in 0..NS {
-            xs[i] = x0[i] + 0.5 * h * k2[i];
+        u2[W] = etd.e_half * u0[W] + etd.p_half * f1[W];
+        let mut wk = [0.0; WkFilter::ORDER];
+        for i in 0..WkFilter::ORDER {
+            wk[i] = wk0[i] + hh * s1.wk_rate[i];
         }
-        dynamics::derivatives(t + 0.5 * h, &xs, &mut env, &mut k3);
-        for i in 0..NS {
-            xs[i] = x0[i] + h * k3[i];
+        let m2 = modes.physical(u2);
+        let s2 = dynamics::stage::<false>(t + hh, &m2, x0 + hh * v, &wk, &mut env);
+        let f2 = modes.forcing(&m2, s2.instant.a1, s2.instant.a2);
+        // Stage 3.
+        let mut u3 = [0.0; 4];
+        for i in 0..4 {
+            u3[i] = u0[i] + hh * f2[i];
         }
-        dynamics::derivatives(end, &xs, &mut env, &mut k4);
+        u3[W] = etd.e_half * u0[W] + etd.p_half * f2[W];
+        for i in 0..WkFilter::ORDER {
+            wk[i] = wk0[i] + hh * s2.wk_rate[i];
+        }
+        let m3 = modes.physical(u3);
+        let s3 = dynamics::stage::<false>(t + hh, &m3, x0 + hh * v, &wk, &mut env);
+        let f3 = modes.forcing(&m3, s3.instant.a1, s3.instant.a2);
+        // Stage 4.
+        let mut u4 = [0.0; 4];
+        for i in 0..4 {
+            u4[i] = u0[i] + h * f3[i];
+        }
+        u4[W] = etd.e_half * u2[W] + etd.p_half * (2.0 * f3[W] - f1[W]);
+        for i in 0..WkFilter::ORDER {
+            wk[i] = wk0[i] + h * s3.wk_rate[i];
+        }
+        let m4 = modes.physical(u4);
+        let s4 = dynamics::stage::<false>(end, &m4, x0 + h * v, &wk, &mut env);
+        let f4 = modes.forcing(&m4, s4.instant.a1, s4.instant.a2);
+        // Combination.
+        let h6 = h / 6.0;
+        let mut u1 = [0.0; 4];
+        for i in 0..4 {
+            u1[i] = u0[i] + h6 * (f1[i] + 2.0 * (f2[i] + f3[i]) + f4[i]);
+        }
+        u1[W] = etd.e_full * u0[W] + etd.w1 * f1[W] + etd.w23 * (f2[W] + f3[W]) + etd.w4 * f4[W];
         let mut x1 = [0.0; NS];
-        for i in 0..NS {
-            x1[i] = x0[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        let m1 = modes.physical(u1);
+        x1[dynamics::Y1] = m1[0];
+        x1[dynamics::V1] = m1[1];
+        x1[dynamics::Y2] = m1[2];
+        x1[dynamics::V2] = m1[3];
+        // X' = v exactly: RK4 gives X0 + h*v.
+        x1[dynamics::X] = x0 + h * v;
+        for i in 0..WkFilter::ORDER {
+            x1[dynamics::WK + i] = wk0[i]
+                + h6 * (s1.wk_rate[i] + 2.0 * (s2.wk_rate[i] + s3.wk_rate[i]) + s4.wk_rate[i]);
         }
-        if let Some(i) = x1.iter().position(|v| !v.is_finite()) {
+        for j in 0..N_INT {
+            x1[dynamics::I_AW2 + j] = i0[j]
+                + h6 * (s1.integrand[j]
+                    + 2.0 * (s2.integrand[j] + s3.integrand[j])
+                    + s4.integrand[j]);
+        }
+        // A sum is finite when every term is (short of overflow, which the index search below
+        // does not report); the index only on failure.
+        if !x1.iter().sum::<f64>().is_finite()
+            && let Some(i) = x1.iter().position(|v| !v.is_finite())
+        {
             return Err(SimError::Step(format!(
                 "state {i} became non-finite in the internal step from t = {t} s to {end} s"
             )));
         }
+        let first = s1.instant;
         self.record_peaks(&first);
         self.x = x1;
         self.t = end;
@@ -346,6 +577,63 @@ impl Simulation {
             self.running_now = self.running.push(self.x[dynamics::I_AW2]);
         }
         Ok(())
+    }
+
+    /// The right-hand side's view of this simulation.
+    fn environment(&mut self) -> Environment<'_> {
+        Environment {
+            coef: &self.coef,
+            inputs: &self.inputs,
+            contact: &self.contact,
+            terrain: &mut self.terrain,
+            grid: &self.grid,
+            wk: &self.wk,
+        }
+    }
+
+    /// Whether a step of `h` s from the current state (first stage in `now`) must end at
+    /// the slope break of the road at `xb` m, reached after `tau_b` s. Only where the contact
+    /// force feels the ground under the wheel centre: not on the hysteretic soil without soil
+    /// damping (its force comes from the node grid, the centre's ground only enters
+    /// multiplied by c_s), and not while the wheel flies over the break on the point soil.
+    /// The flight test predicts the clearance on both sides of the break by the quadratic of
+    /// the touchdown prediction and keeps the break unless both pieces stay below
+    /// -`FLIGHT_MARGIN` (a touchdown in the step is then left to the event prediction).
+    fn kink_matters(&mut self, xb: f64, tau_b: f64, h: f64) -> bool {
+        let s1 = &self.now;
+        let c = s1.instant.contact;
+        match &self.contact {
+            Contact::Hysteretic { c_s, .. } => *c_s != 0.0,
+            Contact::Rigid { .. } => true,
+            Contact::Soil { .. } => {
+                // In contact, close to it, or NaN.
+                if c.sinkage.is_nan() || c.sinkage >= -FLIGHT_MARGIN {
+                    return true;
+                }
+                let v = self.inputs.v;
+                let (v2, a2) = (self.x[dynamics::V2], s1.instant.a2);
+                let x_end = self.x[dynamics::X] + v * h;
+                // A second break inside the step: keep the first.
+                if self
+                    .terrain
+                    .next_breakpoint(xb)
+                    .is_none_or(|x2| x2 <= x_end)
+                {
+                    return true;
+                }
+                let acc = -a2;
+                let before = dynamics::predict_crossing(c.sinkage, c.rate, acc, 0.0, tau_b);
+                let z_b = c.sinkage + c.rate * tau_b + 0.5 * acc * tau_b * tau_b;
+                let g = self.terrain.ground(x_end, v, self.t + h, &self.grid);
+                let y2_end = self.x[dynamics::Y2] + v2 * h + 0.5 * a2 * h * h;
+                let z_end = g.height - (y2_end - self.coef.r);
+                let rate_b = g.rate - (v2 + a2 * tau_b);
+                let after = dynamics::predict_crossing(z_b, rate_b, acc, 0.0, h - tau_b);
+                before.is_some()
+                    || after.is_some()
+                    || !(z_b < -FLIGHT_MARGIN && z_end < -FLIGHT_MARGIN)
+            }
+        }
     }
 
     fn record_peaks(&mut self, i: &Instant) {
@@ -364,23 +652,38 @@ impl Simulation {
             grid: &self.grid,
             wk: &self.wk,
         };
-        let mut dx = [0.0; NS];
-        self.now = dynamics::derivatives(self.t, &self.x, &mut env, &mut dx);
-        self.now_rate = dx;
+        let x = &self.x;
+        let mut wk = [0.0; WkFilter::ORDER];
+        wk.copy_from_slice(&x[dynamics::WK..dynamics::I_AW2]);
+        // The next step's first stage: the road ahead of a node the wheel stands on.
+        env.terrain.set_ahead(true);
+        self.now = dynamics::stage::<true>(
+            self.t,
+            &[
+                x[dynamics::Y1],
+                x[dynamics::V1],
+                x[dynamics::Y2],
+                x[dynamics::V2],
+            ],
+            x[dynamics::X],
+            &wk,
+            &mut env,
+        );
+        self.terrain.set_ahead(false);
         self.now_time = self.t;
-        let now = self.now;
+        let now = self.now.instant;
         self.record_peaks(&now);
     }
 
     /// The contact evaluation at the current time.
     pub fn contact_now(&self) -> &ContactForce {
-        &self.now.contact
+        &self.now.instant.contact
     }
 
     /// Every output and calculated parameter at the current time.
     pub fn outputs(&self) -> Outputs {
         let x = &self.x;
-        let now = &self.now;
+        let now = &self.now.instant;
         let elapsed = self.t - self.grid.t0;
         let mean = |i: usize| if elapsed > 0.0 { x[i] / elapsed } else { 0.0 };
         let a_w_rms = mean(dynamics::I_AW2).sqrt();
@@ -447,9 +750,9 @@ impl Simulation {
     fn wong_reece_traction(&self) -> (f64, f64) {
         match (&self.contact, self.params.load_law) {
             (Contact::Soil { wheel, .. }, LoadLaw::WongReeceQuadrature)
-                if self.now.contact.sinkage > 0.0 =>
+                if self.now.instant.contact.sinkage > 0.0 =>
             {
-                let f = wheel.wong_reece_forces(self.now.contact.sinkage, self.inputs.s);
+                let f = wheel.wong_reece_forces(self.now.instant.contact.sinkage, self.inputs.s);
                 (f.drawbar_pull, f.torque)
             }
             _ => (0.0, 0.0),
@@ -553,5 +856,112 @@ impl Simulation {
         next.refresh_now();
         *self = next;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// a1 every 1 ms over `duration` s of the default scenario with `params`.
+    fn a1_series(params: &Params, duration: f64) -> Vec<f64> {
+        let mut sim = Simulation::new(params).expect("valid scenario");
+        let n = (duration / 1e-3).round() as usize;
+        (0..n)
+            .map(|i| {
+                sim.advance(i as f64 * 1e-3, 1e-3).expect("step");
+                sim.now.instant.a1
+            })
+            .collect()
+    }
+
+    /// RMS of `a - b` relative to the RMS of `b`.
+    fn relative_rms_error(a: &[f64], b: &[f64]) -> f64 {
+        let e: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
+        let r: f64 = b.iter().map(|y| y * y).sum();
+        (e / r).sqrt()
+    }
+
+    #[test]
+    fn default_step_meets_the_accuracy_target() {
+        // Issue 2: soil, paper law, class E at 10 km/h: RMS error of a1 below 1e-5 of its RMS
+        // against a converged run (here h_max/16) at the default h_max.
+        let p = Params::default();
+        assert_eq!(p.h_max, 1e-3);
+        let fine = Params {
+            h_max: p.h_max / 16.0,
+            ..p.clone()
+        };
+        let a = a1_series(&p, 4.0);
+        let r = a1_series(&fine, 4.0);
+        let err = relative_rms_error(&a, &r);
+        assert!(err < 1e-5, "relative RMS error of a1 {err}");
+        // (Plain RK4 on every state without event location gave 3e-5 over 20 s.) The
+        // error must also shrink with the step.
+        let half = Params {
+            h_max: p.h_max / 2.0,
+            ..p.clone()
+        };
+        let err_half = relative_rms_error(&a1_series(&half, 4.0), &r);
+        assert!(err_half < err, "{err_half} vs {err}");
+    }
+
+    #[test]
+    fn hysteretic_soil_converges_at_second_order() {
+        let p = Params {
+            contact_model: ContactModel::SoilHysteretic,
+            ..Params::default()
+        };
+        let run = |h: f64| {
+            a1_series(
+                &Params {
+                    h_max: h,
+                    ..p.clone()
+                },
+                2.0,
+            )
+        };
+        let r = run(p.h_max / 16.0);
+        let e1 = relative_rms_error(&run(p.h_max), &r);
+        let e2 = relative_rms_error(&run(p.h_max / 2.0), &r);
+        assert!(e1 < 2e-3, "{e1}");
+        assert!(e2 < 0.5 * e1, "{e2} vs {e1}");
+    }
+
+    #[test]
+    fn grid_step_coefficients_are_kept_and_refreshed() {
+        let coef = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
+        let mut cache = EtdCoefficients::new(0.0, 1.0);
+        let a = etd_for(&mut cache, &coef, 1e-3, 1e-3 * (1.0 + 1e-14));
+        assert_eq!(a, EtdCoefficients::new(dynamics::damper_rate(&coef), 1e-3));
+        assert_eq!(cache, a);
+        let b = etd_for(&mut cache, &coef, 1e-3, 4e-4);
+        assert_eq!(b, EtdCoefficients::new(dynamics::damper_rate(&coef), 4e-4));
+        assert_eq!(
+            cache, a,
+            "partial steps do not replace the grid step's coefficients"
+        );
+        let stiffer = Coefficients { c: 1000.0, ..coef };
+        let c = etd_for(&mut cache, &stiffer, 1e-3, 1e-3);
+        assert_eq!(c.lambda, dynamics::damper_rate(&stiffer));
+    }
+
+    #[test]
+    fn velocity_modes_round_trip() {
+        let coef = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
+        let m = VelocityModes::new(&coef, dynamics::damper_rate(&coef));
+        let x = [0.41, -0.3, 0.39, 1.7];
+        let u = m.modal(x);
+        assert!((u[1] - (150.0 * -0.3 + 15.0 * 1.7) / 165.0).abs() < 1e-15);
+        assert_eq!(u[W], -0.3 - 1.7);
+        let back = m.physical(u);
+        for (a, b) in back.iter().zip(&x) {
+            assert!((a - b).abs() < 1e-15, "{back:?} vs {x:?}");
+        }
+        // The damper's forces are internal: vc' is the mean of the accelerations by mass, and
+        // the rate of w has the linear damper term taken out.
+        let f = m.forcing(&x, 2.0, -5.0);
+        assert!((f[1] - (150.0 * 2.0 + 15.0 * -5.0) / 165.0).abs() < 1e-14);
+        assert!((f[W] - (7.0 - m.lambda * -2.0)).abs() < 1e-12);
     }
 }

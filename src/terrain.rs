@@ -62,6 +62,9 @@ pub enum Terrain {
         envelope: Option<WheelEnvelope>,
         /// Grid spacing of the profile, m (sets the slope difference).
         dx: f64,
+        /// Evaluate the AR(1) road's slope as its right limit at nodes (see
+        /// [`Terrain::set_ahead`]).
+        ahead: bool,
     },
     /// The time-filter road.
     TimeFilter(TimeFilterTrack),
@@ -87,6 +90,7 @@ impl Terrain {
             road,
             envelope: with_envelope.then(|| WheelEnvelope::new(params.r, params.dx_road)),
             dx: params.dx_road,
+            ahead: false,
         };
         match params.road_method {
             RoadMethod::Ar1 => profile(ProfileRoad::Ar1(Ar1Road::new(
@@ -138,9 +142,12 @@ impl Terrain {
     }
 
     /// The undeformed ground under the wheel centre at distance `x`, time `t`, speed `v`.
+    #[inline]
     pub fn ground(&mut self, x: f64, v: f64, t: f64, grid: &TimeGrid) -> GroundSample {
         match self {
-            Terrain::Profile { road, dx, .. } => profile_sample(road, x, v, *dx),
+            Terrain::Profile {
+                road, dx, ahead, ..
+            } => profile_sample(road, x, v, *dx, *ahead),
             Terrain::TimeFilter(tf) => tf.at(t, grid),
             Terrain::External(q) => GroundSample {
                 height: *q,
@@ -157,6 +164,7 @@ impl Terrain {
                 road,
                 envelope: Some(env),
                 dx,
+                ..
             } => {
                 let e = (*dx * SLOPE_FRACTION).max(1e-9);
                 let hp = env.height(road, x + e);
@@ -200,13 +208,23 @@ impl Terrain {
                 ..
             } => {
                 let s = x / dx;
-                let mut next = s.floor() + 1.0;
+                let mut next = floor(s) + 1.0;
                 if (next - s) < 1e-9 {
                     next += 1.0;
                 }
                 Some(next * dx)
             }
             _ => None,
+        }
+    }
+
+    /// With `ahead`, the ground under the wheel on a piecewise-linear (AR(1)) road at a node
+    /// (to rounding) is that of the segment starting there, the one the wheel moves onto: the
+    /// integrator sets it for the first stage of a step, which starts where the previous one
+    /// ended at the node, and clears it for the other stages. No effect on other roads.
+    pub fn set_ahead(&mut self, ahead: bool) {
+        if let Terrain::Profile { ahead: a, .. } = self {
+            *a = ahead;
         }
     }
 
@@ -218,8 +236,10 @@ impl Terrain {
     }
 }
 
-fn profile_sample(road: &mut ProfileRoad, x: f64, v: f64, dx: f64) -> GroundSample {
+#[inline]
+fn profile_sample(road: &mut ProfileRoad, x: f64, v: f64, dx: f64, ahead: bool) -> GroundSample {
     let (h, slope) = match road {
+        ProfileRoad::Ar1(r) if ahead => r.height_and_slope_ahead(x),
         ProfileRoad::Ar1(r) => r.height_and_slope(x),
         ProfileRoad::Harmonic(r) => {
             let e = (dx * SLOPE_FRACTION).max(1e-9);
@@ -273,11 +293,79 @@ impl TimeGrid {
     /// belongs to the interval starting there).
     pub fn interval_of(&self, t: f64) -> i64 {
         let u = (t - self.t0) / self.h;
-        let k = u.round();
+        let below = floor(u);
+        // The nearest integer (ties away from zero, as `f64::round`), without a libm call.
+        let k = if u - below > 0.5 || (u - below == 0.5 && u > 0.0) {
+            below + 1.0
+        } else {
+            below
+        };
         if (u - k).abs() < Self::SNAP {
             k as i64
         } else {
-            u.floor() as i64
+            below as i64
+        }
+    }
+}
+
+/// `x.floor()` without a libm call (the x86_64 baseline has no SSE4.1 rounding instruction, so
+/// `f64::floor` is a function call): exact for every `f64`, NaN and infinities included.
+#[inline(always)]
+pub fn floor(x: f64) -> f64 {
+    // Beyond 2^52 every f64 is an integer (and NaN fails the test).
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        // copysign keeps floor(-0.0) = -0.0 (the only case where t and x differ in sign here).
+        if t > x { t - 1.0 } else { t.copysign(x) }
+    } else {
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floor_matches_the_library_bit_for_bit() {
+        let values = [
+            0.0,
+            -0.0,
+            0.3,
+            -0.3,
+            1.0,
+            -1.0,
+            2.999_999_999_999_999_6,
+            -2.5,
+            123_456.789,
+            -1e-300,
+            4_503_599_627_370_495.5,
+            4_503_599_627_370_496.0,
+            -9.1e18,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+        ];
+        for x in values {
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "floor({x:e})");
+        }
+        assert!(floor(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn grid_intervals_snap_to_nearby_points() {
+        let g = TimeGrid { t0: 0.25, h: 1e-3 };
+        assert_eq!(g.interval_of(0.25), 0);
+        assert_eq!(g.interval_of(0.2505), 0);
+        assert_eq!(g.interval_of(0.251), 1);
+        // Within SNAP*h below or above a grid point: that point's interval.
+        assert_eq!(g.interval_of(0.252 - 1e-13), 2);
+        assert_eq!(g.interval_of(0.252 + 1e-13), 2);
+        assert_eq!(g.interval_of(0.2529999), 2);
+        assert_eq!(g.interval_of(0.2495), -1);
+        for k in [0i64, 1, 7, 1000, 123_456] {
+            assert_eq!(g.interval_of(g.time(k)), k);
         }
     }
 }

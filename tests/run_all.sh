@@ -21,6 +21,9 @@ cargo run --release --quiet -p packaging -- build
 step "cargo test (workspace)"
 cargo test --workspace
 
+step "valgrind memcheck of a full lifecycle through the C ABI"
+bash tests/valgrind.sh
+
 step "Python suite (fmpy validate, fmutool, simulate_fmu, ecospy co-simulation)"
 bash tests/python/run.sh
 

@@ -6,7 +6,10 @@
 //! internal step, relative to the RMS of a1.
 //!
 //! Usage: `cargo run --release --bin bench -- [--duration 1000] [--reference-duration 100]
-//! [--h-max 0.0005] [--only Soil/paper]`
+//! [--h-max 0.001] [--only Soil/paper] [--dump FILE]`
+//!
+//! `--dump FILE` writes the a1 samples (m/s^2, 1 ms apart) of every case's error run, one case
+//! per line in full precision, to compare builds bit for bit.
 
 use lunar_rover::{ContactModel, LoadLaw, Params, Simulation};
 use std::time::Instant;
@@ -60,11 +63,16 @@ fn main() {
         (ContactModel::SoilHysteretic, LoadLaw::Paper),
         (ContactModel::Rigid, LoadLaw::Paper),
     ];
-    let only: Option<String> = std::env::args()
-        .collect::<Vec<_>>()
-        .windows(2)
-        .find(|w| w[0] == "--only")
-        .map(|w| w[1].clone());
+    let text_arg = |name: &str| -> Option<String> {
+        std::env::args()
+            .collect::<Vec<_>>()
+            .windows(2)
+            .find(|w| w[0] == name)
+            .map(|w| w[1].clone())
+    };
+    let only = text_arg("--only");
+    let dump = text_arg("--dump");
+    let mut dumped = String::new();
     for (cm, law) in cases {
         let label = format!("{cm:?}/{}", law.name());
         if only
@@ -86,6 +94,13 @@ fn main() {
         let result = (|| -> Result<(f64, f64), String> {
             let (_, wall) = run(&p, duration, false)?;
             let (a, _) = run(&p, ref_duration, true)?;
+            if dump.is_some() {
+                dumped.push_str(&label);
+                for v in &a {
+                    dumped.push_str(&format!(" {v:?}"));
+                }
+                dumped.push('\n');
+            }
             let (r, _) = run(&fine, ref_duration, true)?;
             let err: Vec<f64> = a.iter().zip(&r).map(|(x, y)| x - y).collect();
             Ok((duration / wall, rms(&err) / rms(&r)))
@@ -105,5 +120,10 @@ fn main() {
             ),
             Err(e) => println!("{:<16} {:<22} failed: {e}", format!("{cm:?}"), law_name),
         }
+    }
+    if let Some(path) = dump
+        && let Err(e) = std::fs::write(&path, dumped)
+    {
+        println!("cannot write {path}: {e}");
     }
 }

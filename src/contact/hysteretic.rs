@@ -238,8 +238,15 @@ impl HystereticSoil {
         if self.linear {
             self.ks * z
         } else {
-            self.ks * z.powf(self.n)
+            self.power_pressure(z)
         }
+    }
+
+    /// `ks*z^n`, Pa, out of line: kept behind the `linear` branch (the optimiser would otherwise
+    /// compute the `powf` on both sides of it and select).
+    #[inline(never)]
+    fn power_pressure(&self, z: f64) -> f64 {
+        self.ks * z.powf(self.n)
     }
 
     /// Creates the missing nodes covering `[x_lo, x_hi]` m (node indices `floor(x_lo/dx)` to
@@ -460,6 +467,25 @@ impl HystereticSoil {
     /// missing under the rim are not an error: the forces of the nodes present are returned
     /// (missing nodes carry nothing). Non-finite arguments or `r <= 0` give all-NaN forces.
     pub fn forces(&self, x: f64, y2: f64, r: f64, offset: f64) -> HystereticForces {
+        self.evaluate::<true>(x, y2, r, offset)
+    }
+
+    /// [`HystereticSoil::forces`] without the motion resistance and the node count (both
+    /// returned as 0): the vertical load and deepest sinkage only, one division per node
+    /// cheaper, bit for bit the same as those of `forces`.
+    pub fn load(&self, x: f64, y2: f64, r: f64, offset: f64) -> HystereticForces {
+        self.evaluate::<false>(x, y2, r, offset)
+    }
+
+    /// The force evaluation; `RESIST` also sums the motion resistance.
+    #[inline(always)]
+    fn evaluate<const RESIST: bool>(
+        &self,
+        x: f64,
+        y2: f64,
+        r: f64,
+        offset: f64,
+    ) -> HystereticForces {
         if !wheel_ok(x, y2, r, offset) {
             return HystereticForces {
                 vertical_load: f64::NAN,
@@ -482,7 +508,7 @@ impl HystereticSoil {
                     v < 0.0 || r2 - dmin2 > v * v
                 };
                 if reaches(bound.floor, 0.0) || reaches(bound.h, best) {
-                    self.scan(a, e, x, r2, c0, &mut acc);
+                    self.scan::<RESIST>(a, e, x, r2, c0, &mut acc);
                     best = acc.best;
                 }
                 best.min(0.0)
@@ -500,7 +526,7 @@ impl HystereticSoil {
 
     /// Adds the nodes `a..=e` (strictly inside the chord, within one block) to `acc`.
     #[inline(always)]
-    fn scan(&self, a: i64, e: i64, x: f64, r2: f64, c0: f64, acc: &mut Acc) {
+    fn scan<const RESIST: bool>(&self, a: i64, e: i64, x: f64, r2: f64, c0: f64, acc: &mut Acc) {
         let s = (a - self.first) as usize;
         let t = (e - self.first) as usize + 1;
         let (Some(h), Some(zu), Some(pu)) =
@@ -517,19 +543,30 @@ impl HystereticSoil {
         ) {
             // A whole block with n == 1: fixed-width lanes, branch-free pressure selection.
             let (ks, k_e, dx) = (self.ks, self.k_e, self.dx);
+            // Geometry first, pressures second: two simple lane loops the compiler turns into
+            // packed arithmetic (square roots two at a time).
+            let mut d = [0.0; LANES];
+            let mut sq = [0.0; LANES];
             let mut z = [0.0; LANES];
             for j in 0..LANES {
                 // (a + j) as f64 is exact, so x_i matches i as f64 * dx bit for bit.
-                let d = (af + LANE_OFFSETS[j]) * dx - x;
-                let sq = (r2 - d * d).sqrt();
-                z[j] = h[j] + c0 + sq;
+                d[j] = (af + LANE_OFFSETS[j]) * dx - x;
+                sq[j] = (r2 - d[j] * d[j]).sqrt();
+                z[j] = h[j] + c0 + sq[j];
+            }
+            let mut p = [0.0; LANES];
+            for j in 0..LANES {
                 let virgin = ks * z[j];
                 let elastic = pu[j] - k_e * (zu[j] - z[j]);
                 let q = if z[j] >= zu[j] { virgin } else { elastic };
-                let p = if z[j] > 0.0 && q > 0.0 { q } else { 0.0 };
-                acc.sum_p[j] += p;
-                acc.sum_pt[j] += p * (d / sq);
-                acc.count[j] += if p > 0.0 { 1.0 } else { 0.0 };
+                p[j] = if z[j] > 0.0 && q > 0.0 { q } else { 0.0 };
+                acc.sum_p[j] += p[j];
+            }
+            if RESIST {
+                for j in 0..LANES {
+                    acc.sum_pt[j] += p[j] * (d[j] / sq[j]);
+                    acc.count[j] += if p[j] > 0.0 { 1.0 } else { 0.0 };
+                }
             }
             acc.best = fast_max(acc.best, lane_max(&z));
         } else {
@@ -540,8 +577,12 @@ impl HystereticSoil {
                 let p = self.pressure(z, zu, pu);
                 acc.best = fast_max(acc.best, z);
                 acc.sum_p[0] += p;
-                acc.sum_pt[0] += p * d / sq;
-                acc.count[0] += if p > 0.0 { 1.0 } else { 0.0 };
+                if RESIST {
+                    acc.sum_pt[0] += p * d / sq;
+                }
+                if RESIST {
+                    acc.count[0] += if p > 0.0 { 1.0 } else { 0.0 };
+                }
             }
         }
     }
@@ -555,7 +596,7 @@ impl HystereticSoil {
             let elastic = pu - self.k_e * (zu - z);
             if z >= zu { virgin } else { elastic }
         } else if z >= zu && z > 0.0 {
-            self.ks * z.powf(self.n)
+            self.power_pressure(z)
         } else {
             pu - self.k_e * (zu - z)
         };
@@ -1165,6 +1206,37 @@ mod tests {
             f.max_sinkage < -0.1
                 && f.max_sinkage == brute_force(&s, xa, rough(xa) + R + 0.2, R, 0.0).max_sinkage
         );
+    }
+
+    #[test]
+    fn load_is_forces_without_resistance() {
+        let mut s = soil(DX, KS, 1.0);
+        let mut nl = soil(DX, 5.744e6, 0.79);
+        let mut x = 1.0;
+        let mut loaded = 0;
+        for k in 0..2000 {
+            x += 0.0013;
+            let y2 = rough(x) + R - 0.025 + 0.03 * ((k as f64) * 0.71).sin();
+            for soil in [&mut s, &mut nl] {
+                soil.ensure_nodes(x - R, x + R, &mut rough);
+                if k % 2 == 0 {
+                    soil.commit(x, y2, R, 0.0);
+                }
+                let (xq, yq, off) = (x + 0.001, y2 - 0.002, 0.001 * ((k as f64) * 0.3).cos());
+                let f = soil.forces(xq, yq, R, off);
+                let l = soil.load(xq, yq, R, off);
+                assert_eq!(
+                    l.vertical_load.to_bits(),
+                    f.vertical_load.to_bits(),
+                    "k = {k}"
+                );
+                assert_eq!(l.max_sinkage.to_bits(), f.max_sinkage.to_bits(), "k = {k}");
+                assert_eq!((l.resistance, l.loaded_nodes), (0.0, 0));
+                loaded += usize::from(f.vertical_load > 0.0 && f.loaded_nodes > 0);
+            }
+        }
+        assert!(loaded > 500, "only {loaded} loaded evaluations compared");
+        assert!(s.load(f64::NAN, 0.0, R, 0.0).vertical_load.is_nan());
     }
 
     #[test]

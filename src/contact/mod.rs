@@ -63,6 +63,9 @@ pub struct ContactForce {
     pub fz: f64,
     /// Penetration of the rim below the (undeformed) ground, m; negative when airborne.
     pub sinkage: f64,
+    /// Rate of change of the penetration seen at the wheel centre (ground rate minus wheel
+    /// velocity), m/s: with `sinkage`, the slope of the contact event indicator.
+    pub rate: f64,
     /// Height of the ground used, m.
     pub ground: f64,
     /// Compaction / motion resistance, N.
@@ -104,10 +107,36 @@ impl Contact {
         }
     }
 
-    /// The vertical force for wheel radius `r` m in state `w` on `terrain`. Pure with respect to
-    /// the soil memory (it is committed by `commit` only at accepted steps).
+    /// The vertical force for wheel radius `r` m in state `w` on `terrain`, with every field of
+    /// the result. Pure with respect to the soil memory (it is committed by `commit` only at
+    /// accepted steps).
     #[inline]
     pub fn force(
+        &self,
+        r: f64,
+        w: &WheelState,
+        terrain: &mut Terrain,
+        grid: &TimeGrid,
+    ) -> ContactForce {
+        self.evaluate::<true>(r, w, terrain, grid)
+    }
+
+    /// Like [`Contact::force`] but without the outputs the right-hand side does not need: the
+    /// motion resistance is left at 0 (the integrator's inner stages call this).
+    #[inline]
+    pub fn load(
+        &self,
+        r: f64,
+        w: &WheelState,
+        terrain: &mut Terrain,
+        grid: &TimeGrid,
+    ) -> ContactForce {
+        self.evaluate::<false>(r, w, terrain, grid)
+    }
+
+    /// The contact evaluation; `FULL` also computes the motion resistance.
+    #[inline(always)]
+    fn evaluate<const FULL: bool>(
         &self,
         r: f64,
         w: &WheelState,
@@ -118,14 +147,16 @@ impl Contact {
             Contact::Rigid { kt, ct } => {
                 let g = terrain.rigid_surface(w.x, w.v, w.t, grid);
                 let delta = g.height - (w.y2 - r);
+                let rate = g.rate - w.v2;
                 let fz = if delta > 0.0 {
-                    (kt * delta + ct * (g.rate - w.v2)).max(0.0)
+                    clamp_positive(kt * delta + ct * rate)
                 } else {
                     0.0
                 };
                 ContactForce {
                     fz,
                     sinkage: delta,
+                    rate,
                     ground: g.height,
                     resistance: 0.0,
                 }
@@ -133,16 +164,18 @@ impl Contact {
             Contact::Soil { wheel, c_s } => {
                 let g = terrain.ground(w.x, w.v, w.t, grid);
                 let z = g.height - (w.y2 - r);
+                let rate = g.rate - w.v2;
                 let fz = if z > 0.0 {
-                    (wheel.vertical_load(z, w.s) + c_s * (g.rate - w.v2)).max(0.0)
+                    clamp_positive(wheel.vertical_load(z, w.s) + c_s * rate)
                 } else {
                     0.0
                 };
                 ContactForce {
                     fz,
                     sinkage: z,
+                    rate,
                     ground: g.height,
-                    resistance: if z > 0.0 {
+                    resistance: if FULL && z > 0.0 {
                         wheel.compaction_resistance(z)
                     } else {
                         0.0
@@ -151,16 +184,22 @@ impl Contact {
             }
             Contact::Hysteretic { soil, c_s } => {
                 let offset = terrain.offset(w.t, grid);
-                let f = soil.forces(w.x, w.y2, r, offset);
+                let f = if FULL {
+                    soil.forces(w.x, w.y2, r, offset)
+                } else {
+                    soil.load(w.x, w.y2, r, offset)
+                };
                 let g = terrain.ground(w.x, w.v, w.t, grid);
+                let rate = g.rate - w.v2;
                 let fz = if f.vertical_load > 0.0 {
-                    (f.vertical_load + c_s * (g.rate - w.v2)).max(0.0)
+                    clamp_positive(f.vertical_load + c_s * rate)
                 } else {
                     0.0
                 };
                 ContactForce {
                     fz,
                     sinkage: f.max_sinkage,
+                    rate,
                     ground: g.height,
                     resistance: f.resistance,
                 }
@@ -195,6 +234,12 @@ impl Contact {
             _ => None,
         }
     }
+}
+
+/// `max(f, 0)` as one compare-select (a NaN gives 0, as `f64::max` does).
+#[inline(always)]
+fn clamp_positive(f: f64) -> f64 {
+    if f > 0.0 { f } else { 0.0 }
 }
 
 /// The point-contact wheel-soil law of `params`.

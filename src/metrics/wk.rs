@@ -36,6 +36,10 @@ struct Section {
     c1: f64,
     /// Output weight of the scaled state z2, -
     c2: f64,
+    /// `b0/w^2`: output weight of z1 in the form `b2*e + g0*z1 + g1*z2`, -
+    g0: f64,
+    /// `b1/w`: output weight of z2 in that form, -
+    g1: f64,
 }
 
 impl Section {
@@ -50,6 +54,8 @@ impl Section {
             inv_q,
             c1: b0 / (w * w) - b2,
             c2: b1 / w - b2 * inv_q,
+            g0: b0 / (w * w),
+            g1: b1 / w,
         }
     }
 
@@ -58,12 +64,6 @@ impl Section {
         let num = s * s * self.b2 + s * self.b1 + self.b0;
         let den = s * s + s * (self.w * self.inv_q) + self.w * self.w;
         num / den
-    }
-
-    /// Scaled state derivatives `(z1', z2')` for input `u`.
-    #[inline]
-    fn derivatives(&self, z1: f64, z2: f64, u: f64) -> (f64, f64) {
-        (self.w * z2, self.w * (u - z1 - self.inv_q * z2))
     }
 
     /// Section output for scaled states `(z1, z2)` and input `u`.
@@ -125,14 +125,34 @@ impl WkFilter {
     /// States are ordered section by section (Hh, Hl, Ht, Hs), each as scaled (z1, z2),
     /// in m/s^2. No allocation.
     pub fn derivatives(&self, x: &[f64; 8], u: f64, dx: &mut [f64; 8]) {
-        let mut input = u;
-        for (i, sec) in self.sections.iter().enumerate() {
-            let (z1, z2) = (x[2 * i], x[2 * i + 1]);
-            let (d1, d2) = sec.derivatives(z1, z2, input);
-            dx[2 * i] = d1;
-            dx[2 * i + 1] = d2;
-            input = sec.output(z1, z2, input);
-        }
+        self.derivatives_and_output(x, u, dx);
+    }
+
+    /// State derivatives `dx = A x + B u` (as [`WkFilter::derivatives`]) and, from the same
+    /// pass through the cascade, the weighted acceleration `a_w = C x + D u` (as
+    /// [`WkFilter::output`]), m/s^2. No allocation.
+    #[inline(always)]
+    pub fn derivatives_and_output(&self, x: &[f64; 8], u: f64, dx: &mut [f64; 8]) -> f64 {
+        // The four sections written out with the zero coefficients of the ISO structure left
+        // out (Hh: b1 = b0 = 0; Hl: b2 = b1 = 0; Ht: b2 = 0); each output as
+        // `b2*e + (b0/w^2)*z1 + (b1/w)*z2` with `e = u - z1 - z2/Q`, which `z2'` needs anyway.
+        let [hh, hl, ht, hs] = &self.sections;
+        let e = u - x[0] - hh.inv_q * x[1];
+        dx[0] = hh.w * x[1];
+        dx[1] = hh.w * e;
+        let u = e;
+        let e = u - x[2] - hl.inv_q * x[3];
+        dx[2] = hl.w * x[3];
+        dx[3] = hl.w * e;
+        let u = hl.g0 * x[2];
+        let e = u - x[4] - ht.inv_q * x[5];
+        dx[4] = ht.w * x[5];
+        dx[5] = ht.w * e;
+        let u = ht.g0 * x[4] + ht.g1 * x[5];
+        let e = u - x[6] - hs.inv_q * x[7];
+        dx[6] = hs.w * x[7];
+        dx[7] = hs.w * e;
+        e + hs.g0 * x[6] + hs.g1 * x[7]
     }
 
     /// Weighted acceleration `a_w = C x + D u`, m/s^2, for states `x` and input `u`, m/s^2.
@@ -166,6 +186,25 @@ mod tests {
         }
         for j in 0..8 {
             x[j] += dt / 6.0 * (k[0][j] + 2.0 * k[1][j] + 2.0 * k[2][j] + k[3][j]);
+        }
+    }
+
+    #[test]
+    fn one_pass_matches_derivatives_and_output() {
+        let f = WkFilter::new();
+        for k in 0..50 {
+            let x: [f64; 8] = std::array::from_fn(|i| ((k * 8 + i) as f64 * 0.37).sin());
+            let u = (k as f64 * 1.3).cos() * 3.0;
+            let mut d1 = [0.0; 8];
+            let mut d2 = [0.0; 8];
+            let y = f.derivatives_and_output(&x, u, &mut d1);
+            f.derivatives(&x, u, &mut d2);
+            assert_eq!(d1, d2);
+            let y_ref = f.output(&x, u);
+            assert!(
+                (y - y_ref).abs() <= 1e-12 * (1.0 + y_ref.abs()),
+                "{y} vs {y_ref}"
+            );
         }
     }
 

@@ -35,6 +35,10 @@ const STREAM_FWD: u64 = 0x0A51_0002;
 const STREAM_BWD: u64 = 0x0A51_0003;
 /// Checkpoints reserved per side at construction.
 const RESERVED_CHECKPOINTS: usize = 4096;
+/// Distance below a node, in units of the road grid, within which
+/// [`Ar1Road::height_and_slope_ahead`] counts a point as on the node.
+pub const AHEAD_TOLERANCE: f64 = 1e-9;
+
 /// Values per cached block: 1024 nodes and the first node of the next block.
 const WIDTH: usize = BLOCK + 1;
 
@@ -54,6 +58,10 @@ pub struct Ar1Road {
     /// Forward block `b` has key `b`; backward block `b` (nodes `-b*1024 ..= -b*1024-1024`, in
     /// that order) has key `-b-1`.
     cache: BlockCache,
+    /// The segment found last: its left node index as `f64` (NaN: none) and node heights, m.
+    /// Consecutive lookups mostly fall in the same 1 cm segment; this answers them with two
+    /// compares and gives the same bits as the full lookup.
+    last: (f64, f64, f64),
 }
 
 impl Ar1Road {
@@ -87,6 +95,7 @@ impl Ar1Road {
             fwd,
             bwd,
             cache: BlockCache::new(WIDTH),
+            last: (f64::NAN, 0.0, 0.0),
         }
     }
 
@@ -186,9 +195,20 @@ fn fill_block(out: &mut [f64], q0: f64, b: usize, phi: f64, innov: f64, seed: u6
 impl Ar1Road {
     /// The grid segment containing `x`: (height of its left node m, of its right node m,
     /// fraction of the way along it); None for non-finite `x` or `|x| >= MAX_NODE*dx_road`.
-    #[inline]
+    #[inline(always)]
     fn segment(&mut self, x: f64) -> Option<(f64, f64, f64)> {
         let s = x * self.inv_dx;
+        let (i0, lo, hi) = self.last;
+        // False for a NaN `s` or an empty `last`.
+        if s >= i0 && s < i0 + 1.0 {
+            return Some((lo, hi, s - i0));
+        }
+        self.segment_slow(s)
+    }
+
+    /// [`Ar1Road::segment`] for `s = x/dx_road` outside the last segment; remembers the result.
+    #[inline(never)]
+    fn segment_slow(&mut self, s: f64) -> Option<(f64, f64, f64)> {
         if s.is_nan() || s.abs() >= MAX_NODE as f64 {
             return None;
         }
@@ -196,16 +216,42 @@ impl Ar1Road {
         let trunc = s as i64;
         let i = if (trunc as f64) > s { trunc - 1 } else { trunc };
         let t = s - i as f64;
-        if i >= 0 {
+        let (lo, hi) = if i >= 0 {
             let base = self.block(i >> BLOCK_BITS);
             let k = base + (i & (BLOCK as i64 - 1)) as usize;
-            Some((self.cache.data[k], self.cache.data[k + 1], t))
+            (self.cache.data[k], self.cache.data[k + 1])
         } else {
             // Nodes i+1 (block-local m) and i (m+1) of backward block of j = -(i+1).
             let j = -(i + 1);
             let base = self.block(-(j >> BLOCK_BITS) - 1);
             let k = base + (j & (BLOCK as i64 - 1)) as usize;
-            Some((self.cache.data[k + 1], self.cache.data[k], t))
+            (self.cache.data[k + 1], self.cache.data[k])
+        };
+        self.last = (i as f64, lo, hi);
+        Some((lo, hi, t))
+    }
+
+    /// Like [`Ar1Road::height_and_slope`], but a point less than `AHEAD_TOLERANCE` grid
+    /// spacings below a node belongs to the segment that starts at that node (the height is
+    /// then that segment's, extrapolated by at most the tolerance). The slope is the right
+    /// limit at a node: what a wheel moving forward from there feels, whatever the rounding
+    /// of `x`.
+    #[inline]
+    pub fn height_and_slope_ahead(&mut self, x: f64) -> (f64, f64) {
+        let s = x * self.inv_dx;
+        let (i0, lo, hi) = self.last;
+        let probe = s + AHEAD_TOLERANCE;
+        let found = if probe >= i0 && probe < i0 + 1.0 {
+            Some((lo, hi, s - i0))
+        } else if self.segment_slow(probe).is_some() {
+            let (i0, lo, hi) = self.last;
+            Some((lo, hi, s - i0))
+        } else {
+            None
+        };
+        match found {
+            Some((lo, hi, t)) => (lo + t * (hi - lo), (hi - lo) * self.inv_dx),
+            None => (f64::NAN, f64::NAN),
         }
     }
 
@@ -347,6 +393,43 @@ mod tests {
             };
             assert_eq!(end_of_prev.to_bits(), r.node(-b * BLOCK as i64).to_bits());
         }
+    }
+
+    #[test]
+    fn last_segment_memory_is_transparent() {
+        let s = spec(RoadClass::E);
+        let mut a = Ar1Road::new(s, 0.01, 3);
+        // Lookups that stay in one segment, step across nodes, jump far and come back, on both
+        // sides of 0: every answer bit for bit that of a road that never saw another query.
+        let xs = [
+            0.0031,
+            0.0032,
+            0.0099,
+            0.01,
+            0.0100001,
+            -0.0001,
+            -0.01,
+            -0.0099,
+            123.456,
+            0.0032,
+            -77.7705,
+            -77.77,
+            5e-3,
+            0.02,
+            0.019_999_999_999,
+        ];
+        for &x in &xs {
+            let mut fresh = Ar1Road::new(s, 0.01, 3);
+            assert_eq!(a.height(x).to_bits(), fresh.height(x).to_bits(), "x = {x}");
+            let (h, k) = a.height_and_slope(x);
+            let (hf, kf) = Ar1Road::new(s, 0.01, 3).height_and_slope(x);
+            assert_eq!(
+                (h.to_bits(), k.to_bits()),
+                (hf.to_bits(), kf.to_bits()),
+                "x = {x}"
+            );
+        }
+        assert!(a.height(f64::NAN).is_nan() && a.height(1e300).is_nan());
     }
 
     #[test]

@@ -197,6 +197,7 @@ impl WheelSoil {
     }
 
     /// z^(n + 1/2) for z > 0.
+    #[inline]
     fn z_pow(&self, z: f64) -> f64 {
         if self.n_is_one {
             z * z.sqrt()
@@ -244,6 +245,7 @@ impl WheelSoil {
     /// Elastic vertical load Fz(z) for sinkage z (m) and slip s, N; 0 for z <= 0. Closed form
     /// `F*sqrt(2r)*b*ks*z^(n+1/2)`, or eq. 8 by quadrature (shear included) for
     /// WongReeceQuadrature (continued linearly beyond z = r).
+    #[inline]
     pub fn vertical_load(&self, z: f64, slip: f64) -> f64 {
         if z <= 0.0 {
             return 0.0;
