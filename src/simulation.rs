@@ -200,6 +200,8 @@ pub struct Simulation {
     now: Stage,
     /// Time at which `now` was evaluated, s (NaN: not valid).
     now_time: f64,
+    /// The inputs at the start (they define the static equilibrium and the modes).
+    initial_inputs: Inputs,
     /// ETDRK4 coefficients of the full grid step (derived from the parameters, kept in step).
     etd_grid: EtdCoefficients,
     statics: Statics,
@@ -212,13 +214,60 @@ fn linearise(params: &Params, z0: f64, k_soil: f64, c_soil: f64) -> Result<Stati
     let eigs = modal::eigenvalues(&a).ok_or_else(|| {
         SimError::Equilibrium("the linearised system has no finite eigenvalues".into())
     })?;
+    let modes = modal::modes(&eigs);
+    let all_finite = [z0, k_soil, c_soil].iter().all(|v| v.is_finite())
+        && eigs.iter().all(|e| e.re.is_finite() && e.im.is_finite())
+        && modes
+            .iter()
+            .all(|m| m.frequency.is_finite() && m.damping_ratio.is_finite());
+    if !all_finite {
+        return Err(SimError::Equilibrium(format!(
+            "the linearised system (k = {}, c = {}, contact stiffness {k_soil} N/m, damping {c_soil} N*s/m) has no finite modes",
+            params.k, params.c
+        )));
+    }
     Ok(Statics {
         z0,
         k_soil,
         c_soil,
         eigenvalues: eigs.map(|e| (e.re, e.im)),
-        modes: modal::modes(&eigs),
+        modes,
     })
+}
+
+/// Largest |lambda*h_max| for which the explicit stages stay well inside RK4's stability region
+/// (its boundary is at 2.78 on the real and 2.83 on the imaginary axis).
+pub const RK4_STABILITY_LIMIT: f64 = 2.5;
+
+/// Fastest pole of the Wk filter (its 100 Hz low-pass), rad/s.
+const WK_FASTEST: f64 = 2.0 * std::f64::consts::PI * 100.0;
+
+/// Refuses parameters whose fastest explicit mode would make RK4 unstable at `h_max`: the
+/// linearised contact (the damper's own mode is integrated exactly and does not count), one
+/// elastic soil node of the hysteretic soil, and the Wk filter. An error names h_max and the
+/// largest step that works, so the user can choose: nothing is clamped.
+fn check_stability(params: &Params, k_soil: f64, c_soil: f64) -> Result<(), SimError> {
+    let a = modal::quarter_car_matrix(params.m1, params.m2, params.k, 0.0, k_soil, c_soil);
+    let mut fastest = modal::eigenvalues(&a)
+        .map(|e| e.iter().map(|l| l.norm_sqr().sqrt()).fold(0.0, f64::max))
+        .unwrap_or(f64::INFINITY)
+        .max(WK_FASTEST);
+    if params.contact_model == ContactModel::SoilHysteretic {
+        let node = params.b * params.dx_soil * params.k_e;
+        fastest = fastest.max((node / params.m2).sqrt());
+    }
+    if fastest.is_nan() || fastest * params.h_max > RK4_STABILITY_LIMIT {
+        return Err(SimError::Param(crate::error::ParamError::new(
+            "h_max",
+            params.h_max,
+            format!(
+                "h_max <= {:.3e} s for these parameters (fastest mode {:.4e} 1/s, RK4 needs |lambda|*h_max <= {RK4_STABILITY_LIMIT}); reduce h_max or the contact stiffness",
+                RK4_STABILITY_LIMIT / fastest,
+                fastest
+            ),
+        )));
+    }
+    Ok(())
 }
 
 impl Simulation {
@@ -297,6 +346,7 @@ impl Simulation {
             }
         };
         let statics = linearise(params, z0, k_soil, c_soil)?;
+        check_stability(params, k_soil, c_soil)?;
         let mut x = [0.0; NS];
         x[dynamics::Y2] = y2;
         x[dynamics::Y1] = y2 + d_static;
@@ -317,10 +367,17 @@ impl Simulation {
             now: Stage::default(),
             now_time: f64::NAN,
             etd_grid: EtdCoefficients::new(dynamics::damper_rate(&coef), params.h_max),
+            initial_inputs: inputs,
             statics,
         };
         sim.refresh_now();
         Ok(sim)
+    }
+
+    /// The inputs the run started with (they define the static equilibrium and the modes; an
+    /// FMU state is restored into a simulation started with them).
+    pub fn initial_inputs(&self) -> &Inputs {
+        &self.initial_inputs
     }
 
     /// The parameters of this run.
@@ -849,9 +906,38 @@ impl Simulation {
             let memory = r.f64s()?;
             soil.restore(first, surfaces, memory)?;
         }
-        if !(next.t.is_finite() && next.grid.t0.is_finite() && next.x.iter().all(|v| v.is_finite()))
-        {
-            return Err("non-finite time or state".into());
+        let mut numbers: Vec<f64> = vec![
+            next.t,
+            next.grid.t0,
+            next.running_now,
+            next.peaks.a_w,
+            next.peaks.d,
+            next.peaks.z,
+        ];
+        numbers.extend_from_slice(&next.x);
+        numbers.extend(next.running.to_vec());
+        match &next.terrain {
+            Terrain::TimeFilter(tf) => {
+                numbers.extend([tf.road.height(), tf.q_start, tf.q_end]);
+            }
+            Terrain::External(q) => numbers.push(*q),
+            Terrain::Profile { .. } => {}
+        }
+        if let Contact::Hysteretic { soil, .. } = &next.contact {
+            let (_, surfaces, memory) = soil.snapshot();
+            numbers.extend(surfaces);
+            numbers.extend(memory);
+        }
+        if let Some(i) = numbers.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "non-finite number (item {i} of the restored state)"
+            ));
+        }
+        if next.t < next.grid.t0 {
+            return Err(format!(
+                "time {} is before the start time {}",
+                next.t, next.grid.t0
+            ));
         }
         next.refresh_now();
         *self = next;

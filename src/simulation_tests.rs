@@ -500,3 +500,44 @@ fn extremes_of_every_parameter_range_stay_finite_on_the_harshest_road() {
     }
     assert!(runs >= 3 * 35, "{runs} runs");
 }
+
+/// A contact too stiff for h_max is refused with an error naming h_max and the largest step that
+/// works (nothing is clamped); with that step the run is stable and finite.
+#[test]
+fn too_stiff_for_h_max_is_an_error_that_names_the_step_that_works() {
+    let stiff = Params {
+        contact_model: ContactModel::Rigid,
+        kt: 1e10,
+        ..Params::default()
+    };
+    let e = Simulation::new(&stiff).unwrap_err().to_string();
+    assert!(
+        e.contains("h_max = 0.001") && e.contains("reduce h_max"),
+        "{e}"
+    );
+    let limit: f64 = e
+        .split("h_max <= ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no limit in '{e}'"));
+    let ok = Params {
+        h_max: limit * 0.9,
+        ..stiff.clone()
+    };
+    let mut sim = Simulation::new(&ok).unwrap();
+    for i in 0..200 {
+        sim.advance(i as f64 * 1e-3, 1e-3).unwrap();
+    }
+    let o = sim.outputs();
+    assert!(o.values.iter().all(|v| v.is_finite()));
+    assert!(get(&o, "y2").abs() < 1.0, "stable: y2 = {}", get(&o, "y2"));
+    // The hysteretic soil's elastic nodes count too.
+    let hyst = Params {
+        contact_model: ContactModel::SoilHysteretic,
+        k_e: 1e12,
+        ..Params::default()
+    };
+    let e = Simulation::new(&hyst).unwrap_err().to_string();
+    assert!(e.contains("h_max"), "{e}");
+}

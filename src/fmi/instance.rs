@@ -660,6 +660,10 @@ impl Instance {
         match &model.sim {
             Some(sim) => {
                 p.u32(1);
+                let init = sim.initial_inputs();
+                for v in [init.v, init.q_ext, init.f_ext, init.s] {
+                    p.f64(v);
+                }
                 sim.save(&mut p);
             }
             None => p.u32(0),
@@ -767,8 +771,17 @@ impl Instance {
         let sim = match r.u32()? {
             0 => None,
             1 => {
+                // The run is rebuilt from its initial inputs (they set the static equilibrium
+                // and the modes), then its dynamic state, current inputs included, is restored.
+                let initial = Inputs {
+                    v: r.f64()?,
+                    q_ext: r.f64()?,
+                    f_ext: r.f64()?,
+                    s: r.f64()?,
+                };
+                initial.validate().map_err(|e| e.to_string())?;
                 let mut sim =
-                    Simulation::start(&params, inputs, start_time).map_err(|e| e.to_string())?;
+                    Simulation::start(&params, initial, start_time).map_err(|e| e.to_string())?;
                 sim.restore(&mut r)?;
                 Some(sim)
             }
