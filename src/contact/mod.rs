@@ -196,9 +196,16 @@ impl Contact {
                 } else {
                     0.0
                 };
+                // No node under the rim (only before the grid is prepared): the rim's geometric
+                // penetration of the undeformed ground, so the output stays finite.
+                let sinkage = if f.max_sinkage.is_finite() {
+                    f.max_sinkage
+                } else {
+                    g.height - (w.y2 - r)
+                };
                 ContactForce {
                     fz,
-                    sinkage: f.max_sinkage,
+                    sinkage,
                     rate,
                     ground: g.height,
                     resistance: f.resistance,
