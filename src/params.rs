@@ -349,6 +349,25 @@ impl Params {
 }
 
 impl Inputs {
+    /// Writes the four inputs (v, q_ext, F_ext, s) for a saved state.
+    pub fn save(&self, w: &mut crate::codec::ByteWriter) {
+        for v in [self.v, self.q_ext, self.f_ext, self.s] {
+            w.f64(v);
+        }
+    }
+
+    /// Reads inputs written by `save` and validates them.
+    pub fn load(r: &mut crate::codec::ByteReader<'_>) -> Result<Inputs, String> {
+        let inputs = Inputs {
+            v: r.f64()?,
+            q_ext: r.f64()?,
+            f_ext: r.f64()?,
+            s: r.f64()?,
+        };
+        inputs.validate().map_err(|e| e.to_string())?;
+        Ok(inputs)
+    }
+
     /// Checks every input; the error names the input, its value and the allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         within("v", self.v, 0.0, V_LIMIT)?;

@@ -821,14 +821,7 @@ impl Simulation {
         w.f64(self.grid.t0);
         w.f64(self.t);
         w.f64s(&self.x);
-        for v in [
-            self.inputs.v,
-            self.inputs.q_ext,
-            self.inputs.f_ext,
-            self.inputs.s,
-        ] {
-            w.f64(v);
-        }
+        self.inputs.save(w);
         w.f64(self.coef.k);
         w.f64(self.coef.c);
         w.f64(self.running_now);
@@ -869,13 +862,7 @@ impl Simulation {
             ));
         }
         next.x.copy_from_slice(&x);
-        let inputs = Inputs {
-            v: r.f64()?,
-            q_ext: r.f64()?,
-            f_ext: r.f64()?,
-            s: r.f64()?,
-        };
-        inputs.validate().map_err(|e| e.to_string())?;
+        let inputs = Inputs::load(r)?;
         next.inputs = inputs;
         let (k, c) = (r.f64()?, r.f64()?);
         next.set_suspension(k, c).map_err(|e| e.to_string())?;

@@ -649,21 +649,11 @@ impl Instance {
         for v in ints {
             p.i64(i64::from(v));
         }
-        for v in [
-            model.inputs.v,
-            model.inputs.q_ext,
-            model.inputs.f_ext,
-            model.inputs.s,
-        ] {
-            p.f64(v);
-        }
+        model.inputs.save(&mut p);
         match &model.sim {
             Some(sim) => {
                 p.u32(1);
-                let init = sim.initial_inputs();
-                for v in [init.v, init.q_ext, init.f_ext, init.s] {
-                    p.f64(v);
-                }
+                sim.initial_inputs().save(&mut p);
                 sim.save(&mut p);
             }
             None => p.u32(0),
@@ -761,25 +751,13 @@ impl Instance {
             ints.push(i32::try_from(v).map_err(|_| format!("integer parameter {v} out of range"))?);
         }
         set_int_params(&mut params, &ints)?;
-        let inputs = Inputs {
-            v: r.f64()?,
-            q_ext: r.f64()?,
-            f_ext: r.f64()?,
-            s: r.f64()?,
-        };
-        inputs.validate().map_err(|e| e.to_string())?;
+        let inputs = Inputs::load(&mut r)?;
         let sim = match r.u32()? {
             0 => None,
             1 => {
                 // The run is rebuilt from its initial inputs (they set the static equilibrium
                 // and the modes), then its dynamic state, current inputs included, is restored.
-                let initial = Inputs {
-                    v: r.f64()?,
-                    q_ext: r.f64()?,
-                    f_ext: r.f64()?,
-                    s: r.f64()?,
-                };
-                initial.validate().map_err(|e| e.to_string())?;
+                let initial = Inputs::load(&mut r)?;
                 let mut sim =
                     Simulation::start(&params, initial, start_time).map_err(|e| e.to_string())?;
                 sim.restore(&mut r)?;
