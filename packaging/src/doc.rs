@@ -124,9 +124,11 @@ const MODEL_TEXT: &str = r#"<h2>The model</h2>
 <p>A quarter car of a manned lunar rover (one corner of a 660 kg vehicle with Apollo LRV wheels):
 the sprung mass m<sub>1</sub> sits on a linear suspension (stiffness k, damping c) above the wheel
 m<sub>2</sub>, a rigid wheel of radius r and width b rolling at speed v over deformable terrain.
-Positions are absolute and positive up; the run starts at static equilibrium.</p>
+Positions are absolute and positive up; the run starts at static equilibrium. The static
+suspension length d0 is taken as zero, so y1 = y2 at rest and the static preload m1 g is carried
+in the wheel equation.</p>
 <pre>m1 y1'' = -k d - c d' + F_ext
-m2 y2'' =  k d + c d' - (m1 + m2) g + Fz        d = (y1 - y2) - d0</pre>
+m2 y2'' =  k d + c d' - (m1 + m2) g + Fz        d = y1 - y2</pre>
 <p><b>Soil contact.</b> With sinkage z = q(X) - (y2 - r) and Bekker's pressure law
 p = k<sub>s</sub> z<sup>n</sup>, k<sub>s</sub> = k<sub>c</sub>/b + k<sub>&phi;</sub>, the vertical load is
 F<sub>z</sub> = F &radic;(2r) b k<sub>s</sub> z<sup>n+1/2</sup> for z &gt; 0 and 0 otherwise: the wheel
