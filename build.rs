@@ -155,6 +155,24 @@ fn validate_table() -> BuildResult<()> {
             errors.push(format!("log category {} declared twice", c.name));
         }
     }
+    for v in VARIABLES {
+        if let Some(inputs) = v.direct_inputs {
+            if v.causality != Causality::Output {
+                errors.push(format!(
+                    "{}: only outputs declare direct input dependencies",
+                    v.name
+                ));
+            }
+            for name in inputs {
+                let is_input = VARIABLES
+                    .iter()
+                    .any(|u| u.name == *name && u.causality == Causality::Input);
+                if !is_input {
+                    errors.push(format!("{}: dependency '{name}' is not an input", v.name));
+                }
+            }
+        }
+    }
     let mut names = HashSet::new();
     let mut used_units = HashSet::new();
     for v in VARIABLES {
@@ -681,9 +699,24 @@ fn write_structure(w: &mut Xml, n: &Numbering) -> std::io::Result<()> {
         list.iter()
             .try_for_each(|i| empty(w, "Unknown", &vec![("index", i.to_string())]))
     };
+    // Outputs with their direct input dependencies (1-based ModelVariables indices).
+    let outputs = |w: &mut Xml, list: &[usize]| {
+        list.iter().try_for_each(|i| {
+            let mut attrs = vec![("index", i.to_string())];
+            if let Some(inputs) = VARIABLES[i - 1].direct_inputs {
+                let idx: Vec<String> = inputs
+                    .iter()
+                    .filter_map(|name| VARIABLES.iter().position(|v| v.name == *name))
+                    .map(|k| (k + 1).to_string())
+                    .collect();
+                attrs.push(("dependencies", idx.join(" ")));
+            }
+            empty(w, "Unknown", &attrs)
+        })
+    };
     element(w, "ModelStructure", &vec![], |w| {
         if !n.outputs.is_empty() {
-            element(w, "Outputs", &vec![], |w| unknowns(w, &n.outputs))?;
+            element(w, "Outputs", &vec![], |w| outputs(w, &n.outputs))?;
         }
         if !n.initial_unknowns.is_empty() {
             element(w, "InitialUnknowns", &vec![], |w| {

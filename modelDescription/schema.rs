@@ -167,6 +167,10 @@ pub struct Variable {
     pub min: Option<f64>,
     /// Inclusive upper bound in `unit`, as declared in the XML (Real and Integer).
     pub max: Option<f64>,
+    /// Outputs: the inputs this output depends on directly within a communication point (the
+    /// `dependencies` of `<ModelStructure><Outputs>`); `None` omits the attribute (depends on
+    /// everything), `Some(&[])` declares a state-only output.
+    pub direct_inputs: Option<&'static [&'static str]>,
 }
 
 impl Variable {
@@ -189,6 +193,7 @@ impl Variable {
             display_unit: None,
             min: None,
             max: None,
+            direct_inputs: None,
         }
     }
 
@@ -333,6 +338,12 @@ impl Variable {
     /// The same variable with an inclusive upper bound, in its unit.
     pub const fn max(mut self, max: f64) -> Self {
         self.max = Some(max);
+        self
+    }
+
+    /// The same output declaring the inputs it depends on directly (names of input variables).
+    pub const fn depends_on(mut self, inputs: &'static [&'static str]) -> Self {
+        self.direct_inputs = Some(inputs);
         self
     }
 

@@ -465,10 +465,25 @@ mod tests {
         assert_eq!(output_indices(), outputs.as_slice());
         assert_eq!(initial_unknown_indices(), initial.as_slice());
         assert!(!all.iter().any(|e| e.name() == "Derivatives"));
-        assert!(
-            !all.iter()
-                .any(|e| e.name() == "Unknown" && e.attr("dependencies").is_some())
-        );
+        // Outputs declare their direct input dependencies (indices of inputs, from the table);
+        // InitialUnknowns omit them (may depend on everything).
+        let unknowns: Vec<_> = all.iter().filter(|e| e.name() == "Unknown").collect();
+        let (out_unknowns, init_unknowns) = unknowns.split_at(outputs.len());
+        for (e, index) in out_unknowns.iter().zip(&outputs) {
+            let var = &VARIABLES[index - 1];
+            let want: Vec<String> = var
+                .direct_inputs
+                .expect("every output declares its dependencies")
+                .iter()
+                .map(|n| (by_name(n).expect("input").0 + 1).to_string())
+                .collect();
+            assert_eq!(e.attr("dependencies"), Some(want.join(" ").as_str()), "{}", var.name);
+            for i in want {
+                let i: usize = i.parse().unwrap();
+                assert_eq!(VARIABLES[i - 1].causality, Causality::Input, "{}", var.name);
+            }
+        }
+        assert!(init_unknowns.iter().all(|e| e.attr("dependencies").is_none()));
         // Spot check: y1 is the first output, right after time, 32 parameters and 4 inputs.
         let y1 = by_name("y1").map(|(i, _)| i + 1);
         assert_eq!(outputs.first().copied(), y1);

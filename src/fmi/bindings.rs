@@ -334,6 +334,20 @@ mod tests {
         }
     }
 
+    /// The instance applies tunable parameters during the run through
+    /// `Simulation::set_suspension`, which knows k and c only.
+    #[test]
+    fn only_k_and_c_are_tunable_parameters() {
+        let tunable: Vec<&str> = md::VARIABLES
+            .iter()
+            .filter(|v| {
+                v.causality == Causality::Parameter && v.variability == Variability::Tunable
+            })
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(tunable, ["k", "c"]);
+    }
+
     #[test]
     fn every_output_name_is_a_variable() {
         for name in crate::outputs::OUTPUT_NAMES {

@@ -146,6 +146,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         let resources = match unsafe { c_str(resource_location) } {
             None if resource_location.is_null() => None,
+            // Some masters pass "" when there is no resource folder; the model needs none.
+            Some("") => None,
             None => return fail("fmuResourceLocation is not valid UTF-8".into()),
             Some(uri) => match uri::resource_path(uri) {
                 Ok(p) => Some(p),

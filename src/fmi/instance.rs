@@ -144,11 +144,9 @@ impl Instance {
         if !start.is_finite() {
             return self.fail(F, &format!("startTime = {start} must be finite"));
         }
-        if let Some(tol) = tolerance
-            && !(tol.is_finite() && tol > 0.0)
-        {
-            return self.fail(F, &format!("tolerance = {tol} must be finite and > 0"));
-        }
+        // The fixed-grid integrator does not use the tolerance: an invalid one is ignored with a
+        // warning rather than refused.
+        let bad_tolerance = tolerance.filter(|tol| !(tol.is_finite() && *tol > 0.0));
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
         {
@@ -160,6 +158,14 @@ impl Instance {
         self.model.start_time = start;
         self.model.stop_time = stop;
         self.preview = None;
+        if let Some(tol) = bad_tolerance {
+            self.logger.log(
+                Status::Warning,
+                super::logger::LOG_WARNING,
+                &format!("{F}: tolerance = {tol} is not a finite number > 0; ignored (the FMU integrates on a fixed grid, see h_max)"),
+            );
+            return Status::Warning;
+        }
         Status::Ok
     }
 
@@ -272,6 +278,7 @@ impl Instance {
         }
         self.model = Model::new();
         self.preview = None;
+        self.event("fmi2Reset: every variable back to its start value");
         Status::Ok
     }
 
@@ -528,6 +535,8 @@ impl Instance {
             if let Err(e) = sim.set_suspension(p.k, p.c) {
                 return self.fail(function, &e.to_string());
             }
+            let t = sim.time();
+            self.event(&format!("{} = {value} tuned at t = {t} s", var.name));
             self.model.params = p;
             return Status::Ok;
         }

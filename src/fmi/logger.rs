@@ -85,8 +85,10 @@ impl Logger {
     }
 
     /// Logs `message` under `category` with `status`, if the category is enabled.
+    /// Messages with status fmi2Discard or worse are always delivered: they say why a call
+    /// failed, and a master that did not enable logging still needs to know.
     pub fn log(&self, status: Status, category: &str, message: &str) {
-        if !self.is_enabled(category) {
+        if status < Status::Discard && !self.is_enabled(category) {
             return;
         }
         let Some(cb) = self.callback else { return };

@@ -1,5 +1,7 @@
 //! Parsing of the fmuResourceLocation URI passed to fmi2Instantiate.
 
+use std::ffi::OsString;
+use std::os::unix::ffi::OsStringExt;
 use std::path::PathBuf;
 
 /// The local path of a `file:` URI: accepts `file:///abs`, `file:/abs`, `file://localhost/abs`,
@@ -29,10 +31,11 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
         ));
     };
     let decoded = percent_decode(path).map_err(|e| format!("resource location '{uri}': {e}"))?;
-    Ok(PathBuf::from(decoded))
+    Ok(PathBuf::from(OsString::from_vec(decoded)))
 }
 
-fn percent_decode(s: &str) -> Result<String, String> {
+/// Percent-decodes to raw bytes (Linux paths are bytes, not necessarily UTF-8).
+fn percent_decode(s: &str) -> Result<Vec<u8>, String> {
     let bytes = s.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -50,7 +53,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
             i += 1;
         }
     }
-    String::from_utf8(out).map_err(|_| "percent escapes do not decode to UTF-8".to_string())
+    Ok(out)
 }
 
 #[cfg(test)]
