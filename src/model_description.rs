@@ -477,13 +477,22 @@ mod tests {
                 .iter()
                 .map(|n| (by_name(n).expect("input").0 + 1).to_string())
                 .collect();
-            assert_eq!(e.attr("dependencies"), Some(want.join(" ").as_str()), "{}", var.name);
+            assert_eq!(
+                e.attr("dependencies"),
+                Some(want.join(" ").as_str()),
+                "{}",
+                var.name
+            );
             for i in want {
                 let i: usize = i.parse().unwrap();
                 assert_eq!(VARIABLES[i - 1].causality, Causality::Input, "{}", var.name);
             }
         }
-        assert!(init_unknowns.iter().all(|e| e.attr("dependencies").is_none()));
+        assert!(
+            init_unknowns
+                .iter()
+                .all(|e| e.attr("dependencies").is_none())
+        );
         // Spot check: y1 is the first output, right after time, 32 parameters and 4 inputs.
         let y1 = by_name("y1").map(|(i, _)| i + 1);
         assert_eq!(outputs.first().copied(), y1);

@@ -35,8 +35,15 @@
 //!
 //! With plain RK4 the error came mostly from the damper mode (|lambda*h| = 0.42 at 1 ms),
 //! excited at every road node while in contact, and from steps containing a touchdown. Over
-//! 100 s a few hard touchdowns after long flights (up to 1.4 m/s) dominate at either step:
-//! there the error still falls only about as h^2 (open). Set `h_max` = 0.5 ms where an error
+//! 100 s the error shows at a few hard touchdowns after long flights, but it is not made
+//! there: in episodes of repeated long flights (seed 1: 33-38 s, 72-90 s) a perturbation of
+//! the centre-of-mass velocity grows up to 400x in a1 before it decays, so the figure is the
+//! truncation error made in contact shortly before, amplified, and differs from seed to seed
+//! by over 10x (1 ms: 5e-6 .. 7e-4 over eight seeds). It falls only as h^2 because the
+//! approach to a hard lift-off (the road falling away at 2 m/s) is not graded: the last whole
+//! step before it leaves ~0.0024*C*h^2.5 in v2 (Simpson's rule on tau^1.5), 2.5e-6 m/s at
+//! 1 ms, the largest local errors of the run. Grading it like the touchdown restores h^4
+//! (0.5 ms: 1.2e-6 over 100 s) but leaves 1 ms where it is. Set `h_max` = 0.5 ms where an error
 //! below 1e-5 over long runs matters more than speed (about 0.6 times the throughput). The
 //! hysteretic soil's error is second order (its force has a kink at every node entering or
 //! leaving contact): 1.6e-4 at 0.5 ms, 7.1e-4 at 1 ms.
@@ -370,7 +377,7 @@ impl Simulation {
             initial_inputs: inputs,
             statics,
         };
-        sim.refresh_now();
+        sim.refresh_and_record();
         Ok(sim)
     }
 
@@ -459,7 +466,7 @@ impl Simulation {
             self.step(end, on_grid)?;
         }
         self.t = target;
-        self.refresh_now();
+        self.refresh_and_record();
         Ok(())
     }
 
@@ -728,6 +735,13 @@ impl Simulation {
         );
         self.terrain.set_ahead(false);
         self.now_time = self.t;
+    }
+
+    /// Re-evaluates the current instant after a step and counts it in the peaks. Setting an
+    /// input re-evaluates the instant too (`refresh_now`) but is no part of the trajectory, so
+    /// it does not touch the peaks.
+    fn refresh_and_record(&mut self) {
+        self.refresh_now();
         let now = self.now.instant;
         self.record_peaks(&now);
     }
