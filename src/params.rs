@@ -15,6 +15,15 @@ pub enum ContactModel {
     SoilHysteretic,
 }
 
+impl ContactModel {
+    /// Every contact model, in the order of the FMU's enumeration items.
+    pub const ALL: [ContactModel; 3] = [
+        ContactModel::Rigid,
+        ContactModel::Soil,
+        ContactModel::SoilHysteretic,
+    ];
+}
+
 /// How the terrain height q is produced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RoadMethod {
@@ -26,6 +35,16 @@ pub enum RoadMethod {
     TimeFilter,
     /// The height comes from the input `q_ext`.
     External,
+}
+
+impl RoadMethod {
+    /// Every road method, in the order of the FMU's enumeration items.
+    pub const ALL: [RoadMethod; 4] = [
+        RoadMethod::Ar1,
+        RoadMethod::Harmonic,
+        RoadMethod::TimeFilter,
+        RoadMethod::External,
+    ];
 }
 
 /// Every parameter of the model, in SI units. `Params::default()` is MODEL.md section 6.

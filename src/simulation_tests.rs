@@ -25,11 +25,7 @@ fn get(o: &Outputs, name: &str) -> f64 {
 
 #[test]
 fn starts_at_static_equilibrium_for_every_contact_model() {
-    for cm in [
-        ContactModel::Rigid,
-        ContactModel::Soil,
-        ContactModel::SoilHysteretic,
-    ] {
+    for cm in ContactModel::ALL {
         let p = Params {
             contact_model: cm,
             ..Params::default()
@@ -218,11 +214,7 @@ fn undamped_soil_oscillation_conserves_energy() {
 #[test]
 fn harsh_roads_never_give_negative_force_or_nan() {
     for (class, speed) in [(RoadClass::E, 5.0), (RoadClass::H, 5.0)] {
-        for cm in [
-            ContactModel::Rigid,
-            ContactModel::Soil,
-            ContactModel::SoilHysteretic,
-        ] {
+        for cm in ContactModel::ALL {
             let p = Params {
                 contact_model: cm,
                 road_class: class,
@@ -327,12 +319,7 @@ fn state_round_trips_through_bytes() {
 
 #[test]
 fn every_road_method_runs_and_external_road_moves_the_wheel() {
-    for method in [
-        RoadMethod::Ar1,
-        RoadMethod::Harmonic,
-        RoadMethod::TimeFilter,
-        RoadMethod::External,
-    ] {
+    for method in RoadMethod::ALL {
         let p = Params {
             road_method: method,
             ..Params::default()
@@ -439,11 +426,7 @@ fn extremes_of_every_parameter_range_stay_finite_on_the_harshest_road() {
         ("time filter", |p| p.road_method = RoadMethod::TimeFilter),
     ];
     let mut runs = 0;
-    for cm in [
-        ContactModel::Rigid,
-        ContactModel::Soil,
-        ContactModel::SoilHysteretic,
-    ] {
+    for cm in ContactModel::ALL {
         let mut cases: Vec<(String, Params)> = tweaks
             .iter()
             .map(|(label, tweak)| {

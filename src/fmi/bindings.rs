@@ -257,14 +257,10 @@ pub fn set_int_param(
     let unknown = || format!("item '{name}' of {} has no model counterpart", var.name);
     match id {
         IntParam::ContactModel => {
-            p.contact_model = [
-                ContactModel::Rigid,
-                ContactModel::Soil,
-                ContactModel::SoilHysteretic,
-            ]
-            .into_iter()
-            .find(|m| contact_model_name(*m) == name)
-            .ok_or_else(unknown)?
+            p.contact_model = ContactModel::ALL
+                .into_iter()
+                .find(|m| contact_model_name(*m) == name)
+                .ok_or_else(unknown)?
         }
         IntParam::LoadLaw => p.load_law = LoadLaw::from_name(name)?,
         IntParam::SoilPreset => {
@@ -275,15 +271,10 @@ pub fn set_int_param(
             }
         }
         IntParam::RoadMethod => {
-            p.road_method = [
-                RoadMethod::Ar1,
-                RoadMethod::Harmonic,
-                RoadMethod::TimeFilter,
-                RoadMethod::External,
-            ]
-            .into_iter()
-            .find(|m| road_method_name(*m) == name)
-            .ok_or_else(unknown)?
+            p.road_method = RoadMethod::ALL
+                .into_iter()
+                .find(|m| road_method_name(*m) == name)
+                .ok_or_else(unknown)?
         }
         IntParam::RoadClass => {
             p.road_class = ROAD_CLASSES
