@@ -69,36 +69,49 @@ use crate::params::{ContactModel, Inputs, Params};
 use crate::terrain::{Terrain, TimeGrid};
 use crate::terramechanics::LoadLaw;
 
-/// End internal steps at predicted touchdown and lift-off (see the module documentation).
-const EVENT_LOCATION: bool = true;
+/// Shortest step after a touchdown, as a fraction of `h_max`: there `Fz ~ (t - t_c)^1.5`,
+/// whose derivatives blow up at `t_c`, so the steps are graded: none longer than the time
+/// since touchdown (estimated as `z/z'`), down to this length (1/16, 1/16, 1/8, ... 1).
+const EVENT_GRADING: f64 = 1.0 / 16.0;
 
-/// Length of the first steps after a touchdown, as a fraction of `h_max`: there
-/// `Fz ~ (t - t_c)^1.5`, whose derivatives blow up at `t_c`, so the steps are graded: none
-/// longer than the time since touchdown (estimated as `z/z'`), down to this length. (Grading
-/// the approach to lift-off the same way made the benchmark error larger, not smaller: the
-/// quadratic prediction of a lift-off in contact is too rough to grade by.)
-const EVENT_GRADING: f64 = 0.25;
+/// In contact a step is at most this fraction of the contact's time scale `z/|z'|` (m, m/s
+/// at the step's start), down to `EVENT_GRADING*h_max`. `Fz ~ z^1.5` has derivatives of order
+/// k ~ `Fz*(z'/z)^k`, so near a touchdown (where `z/z'` is the time since it) and near a
+/// lift-off (the time left to it) the steps shrink geometrically towards the singular point
+/// and grow away from it. A step of length `s` ending at the singular point leaves ~
+/// `0.0024*C*s^2.5` in the wheel's velocity (Simpson's rule on `tau^1.5`), one that ends
+/// `d` before it ~`2e-4*C*s^5/d^2.5`: without this rule the lift-offs made the largest local
+/// errors and the error fell only as h^2.5.
+const CONTACT_SCALE_FRACTION: f64 = 0.2;
+
+/// In contact, while the rim enters or leaves the soil faster than this (|z'|, m/s), steps
+/// are at most `FAST_CONTACT_STEP*h_max`. The hard impacts (|z'| up to 2.7 m/s on the
+/// default road, z up to 7 cm) excite the damper mode at every road node the wheel crosses,
+/// and their fourth-order error is the one that episodes of repeated long flights amplify.
+const FAST_CONTACT_RATE: f64 = 1.5;
+
+/// See `FAST_CONTACT_RATE`.
+const FAST_CONTACT_STEP: f64 = 0.5;
 
 /// Predicted contact changes closer than this fraction of `h_max` to a step's start or end do
 /// not split it (the singularity then lies at the step boundary already, to that fraction).
 const EVENT_MIN_STEP: f64 = 1e-3;
 
 /// The mechanical state in the coordinates that separate the damper's fast mode:
-/// `[y1, vc, y2, w]` with the centre-of-mass velocity `vc = (m1*v1 + m2*v2)/(m1 + m2)`, which
-/// the suspension does not change, and the relative velocity `w = v1 - v2`, which the damper
-/// alone makes decay at the rate `lambda = -c*(1/m1 + 1/m2)`.
+/// `[yc, vc, d, w]`: the centre of mass `yc = (m1*y1 + m2*y2)/(m1 + m2)` and its velocity
+/// `vc`, which the suspension does not change, and the suspension's length `d = y1 - y2` and
+/// rate `w = v1 - v2`, which the damper alone makes decay at the rate
+/// `lambda = -c*(1/m1 + 1/m2)`. Each is a position-velocity pair for
+/// [`EtdCoefficients`]: `(yc, vc)` with rate 0, `(d, w)` with rate `lambda`.
 #[derive(Clone, Copy, Debug)]
 struct VelocityModes {
-    /// `m2/(m1 + m2)`: `v1 = vc + mu1*w`, -.
+    /// `m2/(m1 + m2)`: `y1 = yc + mu1*d`, `v1 = vc + mu1*w`, -.
     mu1: f64,
-    /// `m1/(m1 + m2)`: `v2 = vc - mu2*w`, -.
+    /// `m1/(m1 + m2)`: `y2 = yc - mu2*d`, `v2 = vc - mu2*w`, -.
     mu2: f64,
     /// Damper mode rate, 1/s.
     lambda: f64,
 }
-
-/// Slot of `w` in the modal mechanical state.
-const W: usize = 3;
 
 impl VelocityModes {
     fn new(coef: &Coefficients, lambda: f64) -> VelocityModes {
@@ -110,30 +123,35 @@ impl VelocityModes {
         }
     }
 
-    /// `[y1, v1, y2, v2]` to `[y1, vc, y2, w]`.
+    /// `[y1, v1, y2, v2]` to `[yc, vc, d, w]`.
     #[inline(always)]
     fn modal(&self, [y1, v1, y2, v2]: [f64; 4]) -> [f64; 4] {
-        [y1, self.mu2 * v1 + self.mu1 * v2, y2, v1 - v2]
-    }
-
-    /// `[y1, vc, y2, w]` to `[y1, v1, y2, v2]`.
-    #[inline(always)]
-    fn physical(&self, [y1, vc, y2, w]: [f64; 4]) -> [f64; 4] {
-        [y1, vc + self.mu1 * w, y2, vc - self.mu2 * w]
-    }
-
-    /// Modal derivatives at the physical stage state `x` with accelerations `a1`, `a2` m/s^2,
-    /// with the linear damper term `lambda*w` taken out of the rate of `w` (ETDRK4 integrates
-    /// it exactly).
-    #[inline(always)]
-    fn forcing(&self, x: &[f64; 4], a1: f64, a2: f64) -> [f64; 4] {
-        let w = x[1] - x[3];
         [
-            x[1],
-            self.mu2 * a1 + self.mu1 * a2,
-            x[3],
-            (a1 - a2) - self.lambda * w,
+            self.mu2 * y1 + self.mu1 * y2,
+            self.mu2 * v1 + self.mu1 * v2,
+            y1 - y2,
+            v1 - v2,
         ]
+    }
+
+    /// `[yc, vc, d, w]` to `[y1, v1, y2, v2]`.
+    #[inline(always)]
+    fn physical(&self, [yc, vc, d, w]: [f64; 4]) -> [f64; 4] {
+        [
+            yc + self.mu1 * d,
+            vc + self.mu1 * w,
+            yc - self.mu2 * d,
+            vc - self.mu2 * w,
+        ]
+    }
+
+    /// Forcings of the two pairs at the physical stage state `x` with accelerations `a1`,
+    /// `a2` m/s^2: `vc'` and the rate of `w` with the linear damper term `lambda*w` taken out
+    /// (ETDRK4 integrates it exactly), m/s^2.
+    #[inline(always)]
+    fn forcing(&self, x: &[f64; 4], a1: f64, a2: f64) -> [f64; 2] {
+        let w = x[1] - x[3];
+        [self.mu2 * a1 + self.mu1 * a2, (a1 - a2) - self.lambda * w]
     }
 }
 
@@ -211,6 +229,12 @@ pub struct Simulation {
     initial_inputs: Inputs,
     /// ETDRK4 coefficients of the full grid step (derived from the parameters, kept in step).
     etd_grid: EtdCoefficients,
+    /// Time s and distance travelled m at the start of the current `advance`: within it the
+    /// speed is constant and `X(t) = X_a + v*(t - t_a)` exactly, so that X carries one
+    /// rounding per communication step, not one per internal step (which would shift the
+    /// road under the wheel by up to 1e-5 m over 1000 s of 1e7 internal steps, a drift that
+    /// depends on the step size).
+    anchor: (f64, f64),
     statics: Statics,
 }
 
@@ -374,6 +398,7 @@ impl Simulation {
             now: Stage::default(),
             now_time: f64::NAN,
             etd_grid: EtdCoefficients::new(dynamics::damper_rate(&coef), params.h_max),
+            anchor: (t0, x_start),
             initial_inputs: inputs,
             statics,
         };
@@ -453,6 +478,7 @@ impl Simulation {
         }
         let target = t + h;
         let snap = TimeGrid::SNAP * self.grid.h;
+        self.anchor = (self.t, self.x[dynamics::X]);
         while target - self.t > snap {
             let k = self.grid.interval_of(self.t);
             let next = self.grid.time(k + 1);
@@ -493,6 +519,9 @@ impl Simulation {
             x[dynamics::V2],
         ];
         let x0 = x[dynamics::X];
+        // Distance travelled at time `tau` within the step (see `anchor`).
+        let (t_a, x_a) = self.anchor;
+        let travel = |tau: f64| x_a + v * (tau - t_a);
         let mut wk0 = [0.0; WkFilter::ORDER];
         wk0.copy_from_slice(&x[dynamics::WK..dynamics::I_AW2]);
         let mut i0 = [0.0; N_INT];
@@ -521,28 +550,11 @@ impl Simulation {
                 on_grid = false;
             }
         }
-        // End it at a predicted touchdown or lift-off, with short steps just after a touchdown
-        // (see `EVENT_GRADING`).
-        if EVENT_LOCATION {
-            let tau_min = EVENT_MIN_STEP * self.grid.h;
-            let graded = EVENT_GRADING * self.grid.h;
-            let c = &self.now.instant;
-            let (z, rate) = (c.contact.sinkage, c.contact.rate);
-            // Just after a touchdown (or within `tau_min` before it, where the located
-            // touchdown fell short by rounding): about `z/rate` s into the contact.
-            if rate > 0.0 && z > -rate * tau_min && z < rate * self.grid.h {
-                let cap = graded.max(z / rate);
-                if cap < (end - t) - snap {
-                    end = t + cap;
-                    on_grid = false;
-                }
-            }
-            if let Some(tau) =
-                dynamics::predict_crossing(z, rate, -c.a2, tau_min, (end - t) - tau_min)
-            {
-                end = t + tau;
-                on_grid = false;
-            }
+        // End it at a predicted touchdown or lift-off, on a graded mesh after a touchdown and
+        // before a lift-off (see `EVENT_GRADING`, `CONTACT_SCALE_FRACTION`, `FAST_CONTACT_RATE`).
+        if let Some(tau) = self.event_end(end - t) {
+            end = t + tau;
+            on_grid = false;
         }
         let h = end - t;
         let hh = 0.5 * h;
@@ -557,60 +569,53 @@ impl Simulation {
             wk: &self.wk,
         };
         let s1 = &self.now;
+        let free = EtdCoefficients::free(h);
+        // The stages: each pair's half step, then the last stage from the second half step.
+        let half = |u: &[f64; 4], f: [f64; 2]| -> [f64; 4] {
+            let (yc, vc) = free.half(u[0], u[1], f[0]);
+            let (d, w) = etd.half(u[2], u[3], f[1]);
+            [yc, vc, d, w]
+        };
         let u0 = modes.modal(m0);
         let f1 = modes.forcing(&m0, s1.instant.a1, s1.instant.a2);
         // Stage 2.
-        let mut u2 = [0.0; 4];
-        for i in 0..4 {
-            u2[i] = u0[i] + hh * f1[i];
-        }
-        u2[W] = etd.e_half * u0[W] + etd.p_half * f1[W];
+        let u2 = half(&u0, f1);
         let mut wk = [0.0; WkFilter::ORDER];
         for i in 0..WkFilter::ORDER {
             wk[i] = wk0[i] + hh * s1.wk_rate[i];
         }
         let m2 = modes.physical(u2);
-        let s2 = dynamics::stage::<false>(t + hh, &m2, x0 + hh * v, &wk, &mut env);
+        let s2 = dynamics::stage::<false>(t + hh, &m2, travel(t + hh), &wk, &mut env);
         let f2 = modes.forcing(&m2, s2.instant.a1, s2.instant.a2);
         // Stage 3.
-        let mut u3 = [0.0; 4];
-        for i in 0..4 {
-            u3[i] = u0[i] + hh * f2[i];
-        }
-        u3[W] = etd.e_half * u0[W] + etd.p_half * f2[W];
+        let u3 = half(&u0, f2);
         for i in 0..WkFilter::ORDER {
             wk[i] = wk0[i] + hh * s2.wk_rate[i];
         }
         let m3 = modes.physical(u3);
-        let s3 = dynamics::stage::<false>(t + hh, &m3, x0 + hh * v, &wk, &mut env);
+        let s3 = dynamics::stage::<false>(t + hh, &m3, travel(t + hh), &wk, &mut env);
         let f3 = modes.forcing(&m3, s3.instant.a1, s3.instant.a2);
         // Stage 4.
-        let mut u4 = [0.0; 4];
-        for i in 0..4 {
-            u4[i] = u0[i] + h * f3[i];
-        }
-        u4[W] = etd.e_half * u2[W] + etd.p_half * (2.0 * f3[W] - f1[W]);
+        let u4 = half(&u2, [2.0 * f3[0] - f1[0], 2.0 * f3[1] - f1[1]]);
         for i in 0..WkFilter::ORDER {
             wk[i] = wk0[i] + h * s3.wk_rate[i];
         }
         let m4 = modes.physical(u4);
-        let s4 = dynamics::stage::<false>(end, &m4, x0 + h * v, &wk, &mut env);
+        let s4 = dynamics::stage::<false>(end, &m4, travel(end), &wk, &mut env);
         let f4 = modes.forcing(&m4, s4.instant.a1, s4.instant.a2);
         // Combination.
         let h6 = h / 6.0;
-        let mut u1 = [0.0; 4];
-        for i in 0..4 {
-            u1[i] = u0[i] + h6 * (f1[i] + 2.0 * (f2[i] + f3[i]) + f4[i]);
-        }
-        u1[W] = etd.e_full * u0[W] + etd.w1 * f1[W] + etd.w23 * (f2[W] + f3[W]) + etd.w4 * f4[W];
+        let (yc, vc) = free.full(u0[0], u0[1], [f1[0], f2[0], f3[0], f4[0]]);
+        let (d, w) = etd.full(u0[2], u0[3], [f1[1], f2[1], f3[1], f4[1]]);
+        let u1 = [yc, vc, d, w];
         let mut x1 = [0.0; NS];
         let m1 = modes.physical(u1);
         x1[dynamics::Y1] = m1[0];
         x1[dynamics::V1] = m1[1];
         x1[dynamics::Y2] = m1[2];
         x1[dynamics::V2] = m1[3];
-        // X' = v exactly: RK4 gives X0 + h*v.
-        x1[dynamics::X] = x0 + h * v;
+        // X' = v exactly, from the anchor of this communication step.
+        x1[dynamics::X] = travel(end);
         for i in 0..WkFilter::ORDER {
             x1[dynamics::WK + i] = wk0[i]
                 + h6 * (s1.wk_rate[i] + 2.0 * (s2.wk_rate[i] + s3.wk_rate[i]) + s4.wk_rate[i]);
@@ -641,6 +646,37 @@ impl Simulation {
             self.running_now = self.running.push(self.x[dynamics::I_AW2]);
         }
         Ok(())
+    }
+
+    /// Where a step of at most `h` s from the current state (first stage in `now`) must end
+    /// early because of a contact change, as the time from its start: a touchdown or lift-off
+    /// predicted by the quadratic of the contact indicator, the graded steps after a touchdown
+    /// and the graded mesh before a lift-off.
+    fn event_end(&self, h: f64) -> Option<f64> {
+        let hg = self.grid.h;
+        let tau_min = EVENT_MIN_STEP * hg;
+        let c = &self.now.instant;
+        let (z, rate, accel) = (c.contact.sinkage, c.contact.rate, -c.a2);
+        let mut end = h;
+        if z > 0.0 {
+            // In contact: Fz ~ z^1.5 changes on the time scale z/|z'| (the time since the
+            // touchdown just after it, the time left to the lift-off just before it).
+            let mut cap = (EVENT_GRADING * hg).max(CONTACT_SCALE_FRACTION * z / rate.abs());
+            if rate.abs() > FAST_CONTACT_RATE {
+                cap = cap.min(FAST_CONTACT_STEP * hg);
+            }
+            if cap < end - TimeGrid::SNAP * hg {
+                end = cap;
+            }
+        } else if rate > 0.0 && z > -rate * tau_min {
+            // Within `tau_min` before a touchdown (the located touchdown fell short by
+            // rounding).
+            end = end.min(EVENT_GRADING * hg);
+        }
+        if let Some(tc) = dynamics::predict_crossing(z, rate, accel, tau_min, end - tau_min) {
+            end = tc;
+        }
+        (end < h).then_some(end)
     }
 
     /// The right-hand side's view of this simulation.
@@ -1040,7 +1076,9 @@ mod tests {
         let x = [0.41, -0.3, 0.39, 1.7];
         let u = m.modal(x);
         assert!((u[1] - (150.0 * -0.3 + 15.0 * 1.7) / 165.0).abs() < 1e-15);
-        assert_eq!(u[W], -0.3 - 1.7);
+        assert!((u[0] - (150.0 * 0.41 + 15.0 * 0.39) / 165.0).abs() < 1e-15);
+        assert!((u[2] - 0.02).abs() < 1e-15);
+        assert_eq!(u[3], -0.3 - 1.7);
         let back = m.physical(u);
         for (a, b) in back.iter().zip(&x) {
             assert!((a - b).abs() < 1e-15, "{back:?} vs {x:?}");
@@ -1048,7 +1086,7 @@ mod tests {
         // The damper's forces are internal: vc' is the mean of the accelerations by mass, and
         // the rate of w has the linear damper term taken out.
         let f = m.forcing(&x, 2.0, -5.0);
-        assert!((f[1] - (150.0 * 2.0 + 15.0 * -5.0) / 165.0).abs() < 1e-14);
-        assert!((f[W] - (7.0 - m.lambda * -2.0)).abs() < 1e-12);
+        assert!((f[0] - (150.0 * 2.0 + 15.0 * -5.0) / 165.0).abs() < 1e-14);
+        assert!((f[1] - (7.0 - m.lambda * -2.0)).abs() < 1e-12);
     }
 }
