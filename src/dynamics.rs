@@ -565,6 +565,88 @@ mod tests {
     }
 
     #[test]
+    fn pair_weights_are_exact_for_constant_forcing() {
+        // p' = v, v' = lambda*v + F, F constant: v(h) = e^z v0 + h phi1 F,
+        // p(h) = p0 + h phi1 v0 + h^2 phi2 F, and the half-step stages are exact too.
+        let (p0, v0, f) = (0.02, -1.3, 37.0);
+        for lambda in [-421.9, -3000.0, 0.0] {
+            for h in [1e-4, 1e-3, 3e-3, 1e-2] {
+                let c = EtdCoefficients::new(lambda, h);
+                let exact = |h: f64| {
+                    let z = lambda * h;
+                    let [e, p1, p2, _, _] = phi_functions(z);
+                    (p0 + h * p1 * v0 + h * h * p2 * f, e * v0 + h * p1 * f)
+                };
+                let (p1, v1) = c.full(p0, v0, [f; 4]);
+                let (pe, ve) = exact(h);
+                assert!(
+                    (p1 - pe).abs() < 1e-15 && (v1 - ve).abs() < 1e-13,
+                    "{lambda} {h}"
+                );
+                let (ph, vh) = c.half(p0, v0, f);
+                let (pe, ve) = exact(0.5 * h);
+                assert!(
+                    (ph - pe).abs() < 1e-15 && (vh - ve).abs() < 1e-13,
+                    "{lambda} {h}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn free_pair_weights_match_the_general_ones_at_rate_zero() {
+        for h in [1e-4, 1e-3, 7e-3] {
+            let a = EtdCoefficients::free(h);
+            let b = EtdCoefficients::new(0.0, h);
+            let fields = |c: &EtdCoefficients| {
+                [
+                    c.e_half, c.p_half, c.e_full, c.w1, c.w23, c.w4, c.q_half, c.p_full, c.u1,
+                    c.u23, c.u4,
+                ]
+            };
+            for (x, y) in fields(&a).iter().zip(&fields(&b)) {
+                assert!(
+                    (x - y).abs() <= 1e-15 * y.abs().max(h * h),
+                    "{h}: {x} vs {y}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn pair_is_fourth_order_for_smooth_forcing() {
+        // p' = v, v' = lambda*v + cos(t): halving h cuts the one-step error by ~32.
+        let lambda = -421.9;
+        let step = |h: f64| {
+            // The forcing depends on time only: the stage forcings are its values at the
+            // stage times 0, h/2, h/2, h.
+            let f = |t: f64| (50.0 * t).cos();
+            EtdCoefficients::new(lambda, h).full(0.0, 0.0, [f(0.0), f(0.5 * h), f(0.5 * h), f(h)])
+        };
+        let exact = |h: f64| {
+            // v = int e^(lambda (h - s)) cos(50 s) ds, p = int v.
+            let n = 20000;
+            let ds = h / n as f64;
+            let (mut p, mut v) = (0.0, 0.0);
+            for i in 0..n {
+                let s = (i as f64 + 0.5) * ds;
+                let g = (lambda * (h - s)).exp() * (50.0 * s).cos() * ds;
+                v += g;
+                p += (lambda * (h - s)).exp_m1() / lambda * (50.0 * s).cos() * ds;
+            }
+            (p, v)
+        };
+        let err = |h: f64| {
+            let ((p, v), (pe, ve)) = (step(h), exact(h));
+            ((p - pe).abs(), (v - ve).abs())
+        };
+        let (p1, v1) = err(4e-3);
+        let (p2, v2) = err(2e-3);
+        assert!(v1 / v2 > 20.0, "v: {v1} {v2}");
+        assert!(p1 / p2 > 20.0, "p: {p1} {p2}");
+    }
+
+    #[test]
     fn damper_rate_of_the_defaults() {
         let c = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
         assert!((damper_rate(&c) + 5753.0 * (1.0 / 150.0 + 1.0 / 15.0)).abs() < 1e-9);

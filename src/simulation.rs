@@ -14,39 +14,45 @@
 //!   without soil damping, whose force comes from its own node grid);
 //! - at a touchdown or lift-off predicted from the contact indicator's second-order Taylor
 //!   polynomial (`dynamics::predict_crossing`): the force's singular second derivative there
-//!   (`Fz ~ z^1.5` on soil, a kink on the rigid road) then falls on a step boundary.
+//!   (`Fz ~ z^1.5` on soil, a kink on the rigid road) then falls on a step boundary;
+//! - in contact, after `CONTACT_SCALE_FRACTION` of the contact's time scale `z/|z'|` (down to
+//!   `h_max/16`): the steps shrink geometrically towards a lift-off and grow away from a
+//!   touchdown, where the derivatives of `z^1.5` blow up; and after `h_max/2` while the rim
+//!   enters or leaves the soil faster than `FAST_CONTACT_RATE` (hard impacts).
 //!
-//! The scheme is classical fourth-order Runge-Kutta for every state but one: the relative
-//! velocity `w = v1 - v2`, whose linear part is the suspension damper's `w' = lambda*w + ...`,
+//! The distance travelled is `X_a + v*(t - t_a)` from the start of each `advance` (the speed is
+//! held over it), not a sum over internal steps, whose rounding drifted by up to 1e-5 m over
+//! 1000 s in a way that depended on the step and stopped the error from converging.
+//!
+//! The scheme is the exponential fourth-order Runge-Kutta method of Cox and Matthews (ETDRK4,
+//! `dynamics::EtdCoefficients`) on two position-velocity pairs: the centre of mass
+//! `(yc, vc)`, which the suspension cannot move (linear part `[[0, 1], [0, 0]]`), and the
+//! suspension `(d, w) = (y1 - y2, v1 - v2)`, whose damper makes `w' = lambda*w + ...` with
 //! `lambda = -c*(1/m1 + 1/m2)` (-422 rad/s for the defaults, the fastest mode of the quarter
-//! car), takes the exponential RK4 weights of Cox and Matthews (ETDRK4, same four stages;
-//! `dynamics::EtdCoefficients`), which integrate that linear part exactly. With c = 0 the
-//! weights are those of RK4. The metric integrals, which nothing depends on, get RK4's
-//! weights on the stage integrands (Simpson's rule), which is what RK4 does to them.
+//! car; linear part `[[0, 1], [0, lambda]]`), so the damper's mode is integrated exactly in the
+//! rate and in the length. With c = 0 the velocity weights are those of RK4. The Wk filter
+//! and the metric integrals, which nothing depends on, get RK4's weights on the stage
+//! integrands (Simpson's rule for the integrals). A whole grid step of a flying wheel (point
+//! soil and rigid road), checked to stay clear of the ground, is instead taken by the exact
+//! propagator of the linear flight dynamics and the Wk filter (`crate::flight`).
 //!
-//! Why `h_max` = 1 ms by default (it was 0.5 ms with plain RK4): 1 ms is the largest step
-//! that divides the 1 ms communication step, and it halves the work. RMS error of a1 on the
-//! default scenario against a run at `h_max/16` (`src/bin/bench.rs`), relative to its RMS:
+//! Accuracy: RMS error of a1 on the default scenario over 1000 s against a run at `h_max/16`
+//! (`cargo run --release --bin bench -- --only Soil/paper --reference-duration 1000`),
+//! relative to its RMS; runs at `h_max/16` and `h_max/64` agree to ~5e-8.
 //!
-//! | scheme | 0.5 ms, 20 s | 0.5 ms, 100 s | 1 ms, 20 s | 1 ms, 100 s |
-//! |---|---|---|---|---|
-//! | plain RK4, road nodes only (before) | 3.1e-6 | 3.8e-5 | 3.0e-5 | - |
-//! | this scheme | 6.6e-7 | 7.3e-6 | 1.5e-6 | 2.3e-5 |
+//! | scheme | 1 ms | 0.5 ms |
+//! |---|---|---|
+//! | ETD on w only, touchdown graded, X summed per step (before) | 2.05e-4 | 2.83e-5 |
+//! | this scheme | 5.4e-6 | 6.8e-7 |
 //!
-//! With plain RK4 the error came mostly from the damper mode (|lambda*h| = 0.42 at 1 ms),
-//! excited at every road node while in contact, and from steps containing a touchdown. Over
-//! 100 s the error shows at a few hard touchdowns after long flights, but it is not made
-//! there: in episodes of repeated long flights (seed 1: 33-38 s, 72-90 s) a perturbation of
-//! the centre-of-mass velocity grows up to 400x in a1 before it decays, so the figure is the
-//! truncation error made in contact shortly before, amplified, and differs from seed to seed
-//! by over 10x (1 ms: 5e-6 .. 7e-4 over eight seeds). It falls only as h^2 because the
-//! approach to a hard lift-off (the road falling away at 2 m/s) is not graded: the last whole
-//! step before it leaves ~0.0024*C*h^2.5 in v2 (Simpson's rule on tau^1.5), 2.5e-6 m/s at
-//! 1 ms, the largest local errors of the run. Grading it like the touchdown restores h^4
-//! (0.5 ms: 1.2e-6 over 100 s) but leaves 1 ms where it is. Set `h_max` = 0.5 ms where an error
-//! below 1e-5 over long runs matters more than speed (about 0.6 times the throughput). The
-//! hysteretic soil's error is second order (its force has a kink at every node entering or
-//! leaving contact): 1.6e-4 at 0.5 ms, 7.1e-4 at 1 ms.
+//! Over 1000 s the figure is set by episodes of repeated long flights and hard impacts (on
+//! seed 1 around 212-237 s) in which a perturbation of the centre-of-mass velocity grows by up
+//! to 1000x in a1 before it decays again: any error made shortly before is amplified. Without
+//! the graded approach to lift-off the largest local errors were made there (a step of length
+//! `s` ending at the singular point leaves ~`0.0024*C*s^2.5` in the wheel's velocity) and the
+//! error fell only as h^2.5; without the halved steps in hard impacts the damper mode, excited
+//! at every road node, left the error at 1.3e-5. The hysteretic soil's error is second order
+//! (its force has a kink at every node entering or leaving contact).
 //!
 //! Why not an embedded adaptive scheme: the contact force is not smooth (touchdown and lift-off
 //! many times a second, the damped penalty of the rigid road, the plastic memory of the
@@ -62,6 +68,7 @@ use crate::dynamics::{
     self, Coefficients, Environment, EtdCoefficients, Instant, N_INT, NS, Stage, State,
 };
 use crate::error::SimError;
+use crate::flight::{FlightPropagator, N_LIN};
 use crate::metrics::{RunningRms, WkFilter};
 use crate::modal::{self, Mode};
 use crate::outputs::{N_OUTPUTS, Outputs};
@@ -235,6 +242,9 @@ pub struct Simulation {
     /// road under the wheel by up to 1e-5 m over 1000 s of 1e7 internal steps, a drift that
     /// depends on the step size).
     anchor: (f64, f64),
+    /// Exact propagators of a flight over one grid step (point soil and rigid road; None for
+    /// the hysteretic soil, whose force comes from its node grid, or if they are not finite).
+    flight: Option<FlightPropagator>,
     statics: Statics,
 }
 
@@ -399,9 +409,11 @@ impl Simulation {
             now_time: f64::NAN,
             etd_grid: EtdCoefficients::new(dynamics::damper_rate(&coef), params.h_max),
             anchor: (t0, x_start),
+            flight: None,
             initial_inputs: inputs,
             statics,
         };
+        sim.flight = sim.flight_propagator();
         sim.refresh_and_record();
         Ok(sim)
     }
@@ -458,8 +470,19 @@ impl Simulation {
         self.params = p;
         self.coef.k = k;
         self.coef.c = c;
+        self.flight = self.flight_propagator();
         self.refresh_now();
         Ok(())
+    }
+
+    /// The flight propagators for the current suspension, where the contact model uses them.
+    fn flight_propagator(&self) -> Option<FlightPropagator> {
+        match self.contact {
+            Contact::Soil { .. } | Contact::Rigid { .. } => {
+                FlightPropagator::new(&self.coef, &self.wk, self.grid.h)
+            }
+            Contact::Hysteretic { .. } => None,
+        }
     }
 
     /// Advances from the current time to exactly `t + h` s (`t` is the master's communication
@@ -537,6 +560,9 @@ impl Simulation {
             self.now = s;
             // Valid for the current state only while it is not advanced (see below).
             self.now_time = t;
+        }
+        if self.flight_step(limit, limit_on_grid) {
+            return Ok(());
         }
         let (mut end, mut on_grid) = (limit, limit_on_grid);
         // End the step where the wheel crosses a slope break of the road, if the contact feels it.
@@ -646,6 +672,124 @@ impl Simulation {
             self.running_now = self.running.push(self.x[dynamics::I_AW2]);
         }
         Ok(())
+    }
+
+    /// A whole grid step from the current state (first stage in `now`) to `end` by the exact
+    /// flight propagator (`flight`), taken only when the wheel is clear of the ground by more
+    /// than `FLIGHT_MARGIN` at the start, at the middle, at the end and over every slope break
+    /// of the road in between, and the quadratic prediction of the clearance stays below
+    /// -`FLIGHT_MARGIN`; the metric integrals by Simpson's rule on the start, middle and end.
+    /// Returns false, having changed nothing, where the general step is needed.
+    fn flight_step(&mut self, end: f64, on_grid: bool) -> bool {
+        let Some(fp) = &self.flight else {
+            return false;
+        };
+        let t = self.t;
+        let hg = self.grid.h;
+        let now = self.now.instant;
+        let c = now.contact;
+        if !on_grid
+            || ((end - t) - fp.h).abs() > TimeGrid::SNAP * hg
+            || !(c.fz == 0.0 && c.sinkage < -FLIGHT_MARGIN)
+            || dynamics::predict_crossing(c.sinkage + FLIGHT_MARGIN, c.rate, -now.a2, 0.0, hg)
+                .is_some()
+        {
+            return false;
+        }
+        let x = &self.x;
+        let mut x0 = [0.0; N_LIN];
+        x0[..4].copy_from_slice(&x[dynamics::Y1..=dynamics::V2]);
+        x0[4..].copy_from_slice(&x[dynamics::WK..dynamics::I_AW2]);
+        let f_ext = self.inputs.f_ext;
+        let xm = fp.half.apply(&x0, f_ext);
+        let x1 = fp.full.apply(&x0, f_ext);
+        let v = self.inputs.v;
+        let (t_a, x_a) = self.anchor;
+        let travel = |tau: f64| x_a + v * (tau - t_a);
+        let r = self.coef.r;
+        // The wheel's height over the step: the parabola through the three exact points (its
+        // error, ~jerk*h^3/72, is far below the margin), as y0 + p1*u + p2*u^2, u in [0, 1].
+        let (y0, ym, y1) = (x0[2], xm[2], x1[2]);
+        let (p1, p2) = (-3.0 * y0 + 4.0 * ym - y1, 2.0 * (y0 - 2.0 * ym + y1));
+        // The clearance is the ground (linear in time between slope breaks) minus the rim:
+        // a quadratic in u on each piece between breaks; its largest value on every piece
+        // must stay below -FLIGHT_MARGIN.
+        let (x_start, x_end) = (travel(t), travel(end));
+        let mut ua = 0.0;
+        let mut za = c.sinkage;
+        let mut xb = x_start;
+        loop {
+            let (ub, tb, xg) = match self.terrain.next_breakpoint(xb) {
+                Some(b) if b < x_end => {
+                    let tb = t + (b - x_start) / v;
+                    ((tb - t) / (end - t), tb, b)
+                }
+                _ => (1.0, end, x_end),
+            };
+            let Some(g) = self
+                .contact
+                .ground_height(xg, v, tb, &mut self.terrain, &self.grid)
+            else {
+                return false;
+            };
+            let zb = g - (y0 + (p1 + p2 * ub) * ub - r);
+            // z(u) = za + s*(u - ua) - p2*(u - ua)*(u - ub) on [ua, ub].
+            let s = (zb - za) / (ub - ua).max(f64::MIN_POSITIVE);
+            let mut top = za.max(zb);
+            if p2 > 0.0 {
+                let u = 0.5 * (ua + ub) + s / (2.0 * p2);
+                if u > ua && u < ub {
+                    top = top.max(za + s * (u - ua) - p2 * (u - ua) * (u - ub));
+                }
+            }
+            // (NaN counts as touching.)
+            if top.is_nan() || top >= -FLIGHT_MARGIN {
+                return false;
+            }
+            if ub >= 1.0 {
+                break;
+            }
+            (ua, za, xb) = (ub, zb, xg);
+        }
+        let h = end - t;
+        let im = self.flight_integrand(&xm);
+        let i1 = self.flight_integrand(&x1);
+        let i0 = self.now.integrand;
+        let mut next = self.x;
+        next[dynamics::Y1..=dynamics::V2].copy_from_slice(&x1[..4]);
+        next[dynamics::X] = x_end;
+        next[dynamics::WK..dynamics::I_AW2].copy_from_slice(&x1[4..]);
+        for j in 0..N_INT {
+            next[dynamics::I_AW2 + j] += h / 6.0 * (i0[j] + 4.0 * im[j] + i1[j]);
+        }
+        if !next.iter().sum::<f64>().is_finite() {
+            return false;
+        }
+        self.record_peaks(&now);
+        self.x = next;
+        self.t = end;
+        let w = dynamics::wheel_state(end, &self.x, &self.inputs);
+        self.contact
+            .commit(self.coef.r, &w, &self.terrain, &self.grid);
+        if on_grid {
+            self.running_now = self.running.push(self.x[dynamics::I_AW2]);
+        }
+        true
+    }
+
+    /// Integrands of the metric integrals for a flying wheel at the propagated state `xs`
+    /// (`[y1, v1, y2, v2, wk]`): no contact force, no sinkage, airborne.
+    fn flight_integrand(&self, xs: &[f64; N_LIN]) -> dynamics::Integrands {
+        let c = &self.coef;
+        let d = xs[0] - xs[2];
+        let spring = c.k * d + c.c * (xs[1] - xs[3]);
+        let a1 = (self.inputs.f_ext - spring) * c.inv_m1;
+        let mut wk = [0.0; WkFilter::ORDER];
+        wk.copy_from_slice(&xs[4..]);
+        let mut rate = [0.0; WkFilter::ORDER];
+        let a_w = self.wk.derivatives_and_output(&wk, a1, &mut rate);
+        let aw2 = a_w * a_w;
+        [aw2, aw2 * aw2, a1 * a1, 0.0, 0.0, d * d, 0.0, 1.0]
     }
 
     /// Where a step of at most `h` s from the current state (first stage in `now`) must end
@@ -1027,6 +1171,77 @@ mod tests {
         };
         let err_half = relative_rms_error(&a1_series(&half, 4.0), &r);
         assert!(err_half < err, "{err_half} vs {err}");
+    }
+
+    #[test]
+    fn point_soil_error_falls_faster_than_h_cubed() {
+        // The graded contact steps restore the scheme's order at touchdown and lift-off
+        // (without them the error fell as h^2.5 and was 40x larger at 1 ms over 1000 s).
+        let p = Params::default();
+        let run = |h: f64| {
+            a1_series(
+                &Params {
+                    h_max: h,
+                    ..p.clone()
+                },
+                20.0,
+            )
+        };
+        let r = run(p.h_max / 16.0);
+        let e1 = relative_rms_error(&run(p.h_max), &r);
+        let e2 = relative_rms_error(&run(p.h_max / 2.0), &r);
+        assert!(e1 < 5e-6, "{e1}");
+        assert!(e2 < e1 / 8.0, "{e2} vs {e1}");
+    }
+
+    #[test]
+    fn distance_travelled_does_not_depend_on_the_internal_step() {
+        // X comes from the start of each communication step, not from a sum over internal
+        // steps: the same bits at every communication point whatever h_max.
+        let p = Params::default();
+        let fine = Params {
+            h_max: p.h_max / 8.0,
+            ..p.clone()
+        };
+        let mut a = Simulation::new(&p).unwrap();
+        let mut b = Simulation::new(&fine).unwrap();
+        for i in 0..3000 {
+            let t = i as f64 * 1e-3;
+            a.advance(t, 1e-3).unwrap();
+            b.advance(t, 1e-3).unwrap();
+            assert_eq!(a.x[dynamics::X], b.x[dynamics::X], "at {t}");
+        }
+        let v = Inputs::default().v;
+        assert!((a.x[dynamics::X] - 3.0 * v).abs() < 1e-12);
+    }
+
+    #[test]
+    fn exact_flight_steps_agree_with_the_general_step() {
+        // The same scenario with the flight propagator switched off: flights integrated by the
+        // ETDRK4 stages. The two differ by the (tiny) truncation error of the latter.
+        for cm in [ContactModel::Soil, ContactModel::Rigid] {
+            let p = Params {
+                contact_model: cm,
+                ..Params::default()
+            };
+            let mut with = Simulation::new(&p).unwrap();
+            let mut without = Simulation::new(&p).unwrap();
+            assert!(with.flight.is_some());
+            without.flight = None;
+            let (mut e, mut r, mut airborne) = (0.0, 0.0, 0);
+            for i in 0..3000 {
+                let t = i as f64 * 1e-3;
+                with.advance(t, 1e-3).unwrap();
+                without.advance(t, 1e-3).unwrap();
+                let (x, y) = (with.now.instant.a1, without.now.instant.a1);
+                e += (x - y) * (x - y);
+                r += y * y;
+                airborne += usize::from(!with.now.instant.contact.in_contact());
+            }
+            assert!(airborne > 300, "{cm:?}: {airborne} airborne samples");
+            let rel = (e / r).sqrt();
+            assert!(rel < 1e-6, "{cm:?}: {rel}");
+        }
     }
 
     #[test]

@@ -234,6 +234,25 @@ impl Contact {
         }
     }
 
+    /// Height m of the ground the contact indicator of the point soil and of the rigid road
+    /// measures from (the rim's penetration is this minus `y2 - r`) at distance `x` m, speed
+    /// `v` m/s and time `t` s; None for the hysteretic soil, whose load comes from its node grid.
+    #[inline]
+    pub fn ground_height(
+        &self,
+        x: f64,
+        v: f64,
+        t: f64,
+        terrain: &mut Terrain,
+        grid: &TimeGrid,
+    ) -> Option<f64> {
+        match self {
+            Contact::Rigid { .. } => Some(terrain.rigid_surface(x, v, t, grid).height),
+            Contact::Soil { .. } => Some(terrain.ground(x, v, t, grid).height),
+            Contact::Hysteretic { .. } => None,
+        }
+    }
+
     /// The wheel-soil law of the point contact, if that is the model in use.
     pub fn wheel_soil(&self) -> Option<&WheelSoil> {
         match self {
