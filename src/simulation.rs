@@ -802,7 +802,11 @@ impl Simulation {
         let c = &self.now.instant;
         let (z, rate, accel) = (c.contact.sinkage, c.contact.rate, -c.a2);
         let mut end = h;
-        if z > 0.0 {
+        // The contact-scale and impact rules are for the point soil's power law (the rigid
+        // road's penalty force has a kink at touchdown only; the hysteretic soil's force comes
+        // from its node grid).
+        let point_soil = matches!(self.contact, Contact::Soil { .. });
+        if z > 0.0 && point_soil {
             // In contact: Fz ~ z^1.5 changes on the time scale z/|z'| (the time since the
             // touchdown just after it, the time left to the lift-off just before it).
             let mut cap = (EVENT_GRADING * hg).max(CONTACT_SCALE_FRACTION * z / rate.abs());
@@ -812,10 +816,14 @@ impl Simulation {
             if cap < end - TimeGrid::SNAP * hg {
                 end = cap;
             }
-        } else if rate > 0.0 && z > -rate * tau_min {
-            // Within `tau_min` before a touchdown (the located touchdown fell short by
-            // rounding).
-            end = end.min(EVENT_GRADING * hg);
+        } else if rate > 0.0 && z > -rate * tau_min && z < rate * hg {
+            // Just after a touchdown (or within `tau_min` before it, where the located
+            // touchdown fell short by rounding): steps no longer than the time since it
+            // (about `z/z'`), down to `EVENT_GRADING*h_max`.
+            let cap = (EVENT_GRADING * hg).max(z / rate);
+            if cap < end - TimeGrid::SNAP * hg {
+                end = cap;
+            }
         }
         if let Some(tc) = dynamics::predict_crossing(z, rate, accel, tau_min, end - tau_min) {
             end = tc;
