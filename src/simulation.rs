@@ -111,7 +111,7 @@ const EVENT_MIN_STEP: f64 = 1e-3;
 /// `lambda = -c*(1/m1 + 1/m2)`. Each is a position-velocity pair for
 /// [`EtdCoefficients`]: `(yc, vc)` with rate 0, `(d, w)` with rate `lambda`.
 #[derive(Clone, Copy, Debug)]
-struct VelocityModes {
+struct SuspensionModes {
     /// `m2/(m1 + m2)`: `y1 = yc + mu1*d`, `v1 = vc + mu1*w`, -.
     mu1: f64,
     /// `m1/(m1 + m2)`: `y2 = yc - mu2*d`, `v2 = vc - mu2*w`, -.
@@ -120,10 +120,10 @@ struct VelocityModes {
     lambda: f64,
 }
 
-impl VelocityModes {
-    fn new(coef: &Coefficients, lambda: f64) -> VelocityModes {
+impl SuspensionModes {
+    fn new(coef: &Coefficients, lambda: f64) -> SuspensionModes {
         let m = coef.m1 + coef.m2;
-        VelocityModes {
+        SuspensionModes {
             mu1: coef.m2 / m,
             mu2: coef.m1 / m,
             lambda,
@@ -585,7 +585,7 @@ impl Simulation {
         let h = end - t;
         let hh = 0.5 * h;
         let etd = etd_for(&mut self.etd_grid, &self.coef, self.grid.h, h);
-        let modes = VelocityModes::new(&self.coef, etd.lambda);
+        let modes = SuspensionModes::new(&self.coef, etd.lambda);
         let mut env = Environment {
             coef: &self.coef,
             inputs: &self.inputs,
@@ -1157,6 +1157,25 @@ mod tests {
         (e / r).sqrt()
     }
 
+    /// Relative RMS errors of a1 over `duration` s at `h_max` and at `h_max/2` of `p`, against
+    /// a run at `h_max/16`.
+    fn errors_at_h_and_half(p: &Params, duration: f64) -> (f64, f64) {
+        let run = |h: f64| {
+            a1_series(
+                &Params {
+                    h_max: h,
+                    ..p.clone()
+                },
+                duration,
+            )
+        };
+        let r = run(p.h_max / 16.0);
+        (
+            relative_rms_error(&run(p.h_max), &r),
+            relative_rms_error(&run(p.h_max / 2.0), &r),
+        )
+    }
+
     #[test]
     fn default_step_meets_the_accuracy_target() {
         // Issue 2: soil, paper law, class E at 10 km/h: RMS error of a1 below 1e-5 of its RMS
@@ -1185,19 +1204,7 @@ mod tests {
     fn point_soil_error_falls_faster_than_h_cubed() {
         // The graded contact steps restore the scheme's order at touchdown and lift-off
         // (without them the error fell as h^2.5 and was 40x larger at 1 ms over 1000 s).
-        let p = Params::default();
-        let run = |h: f64| {
-            a1_series(
-                &Params {
-                    h_max: h,
-                    ..p.clone()
-                },
-                20.0,
-            )
-        };
-        let r = run(p.h_max / 16.0);
-        let e1 = relative_rms_error(&run(p.h_max), &r);
-        let e2 = relative_rms_error(&run(p.h_max / 2.0), &r);
+        let (e1, e2) = errors_at_h_and_half(&Params::default(), 20.0);
         assert!(e1 < 5e-6, "{e1}");
         assert!(e2 < e1 / 8.0, "{e2} vs {e1}");
     }
@@ -1258,18 +1265,7 @@ mod tests {
             contact_model: ContactModel::SoilHysteretic,
             ..Params::default()
         };
-        let run = |h: f64| {
-            a1_series(
-                &Params {
-                    h_max: h,
-                    ..p.clone()
-                },
-                2.0,
-            )
-        };
-        let r = run(p.h_max / 16.0);
-        let e1 = relative_rms_error(&run(p.h_max), &r);
-        let e2 = relative_rms_error(&run(p.h_max / 2.0), &r);
+        let (e1, e2) = errors_at_h_and_half(&p, 2.0);
         assert!(e1 < 2e-3, "{e1}");
         assert!(e2 < 0.5 * e1, "{e2} vs {e1}");
     }
@@ -1295,7 +1291,7 @@ mod tests {
     #[test]
     fn velocity_modes_round_trip() {
         let coef = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
-        let m = VelocityModes::new(&coef, dynamics::damper_rate(&coef));
+        let m = SuspensionModes::new(&coef, dynamics::damper_rate(&coef));
         let x = [0.41, -0.3, 0.39, 1.7];
         let u = m.modal(x);
         assert!((u[1] - (150.0 * -0.3 + 15.0 * 1.7) / 165.0).abs() < 1e-15);
