@@ -382,6 +382,20 @@ fn phi_functions(x: f64) -> [f64; 5] {
     }
 }
 
+/// `[e^(2x), phi1(2x) .. phi4(2x)]` from `[e^x, phi1(x) .. phi4(x)]`:
+/// `phi_k(2x) = 2^-k (e^x phi_k(x) + sum_{j=1..k} phi_j(x)/(k-j)!)`, every term positive for
+/// real x (no cancellation).
+#[inline]
+fn phi_doubled([e, p1, p2, p3, p4]: [f64; 5]) -> [f64; 5] {
+    [
+        e * e,
+        0.5 * (e * p1 + p1),
+        0.25 * (e * p2 + p1 + p2),
+        0.125 * (e * p3 + 0.5 * p1 + p2 + p3),
+        0.0625 * (e * p4 + p1 / 6.0 + 0.5 * p2 + p3 + p4),
+    ]
+}
+
 impl EtdCoefficients {
     /// The coefficients for mode rate `lambda` 1/s (<= 0) and step `h` s (> 0). For
     /// `|lambda*h| <= 1` from the Taylor series of the phi functions (no cancellation, no libm
@@ -391,8 +405,13 @@ impl EtdCoefficients {
     /// and the position weights as `(f_k - 1/6)/z`.
     pub fn new(lambda: f64, h: f64) -> EtdCoefficients {
         let z = lambda * h;
-        let [e_half, q1, q2, _, _] = phi_functions(0.5 * z);
-        let [e_full, p1, p2, p3, p4] = phi_functions(z);
+        let half = phi_functions(0.5 * z);
+        let [e_half, q1, q2, _, _] = half;
+        let [e_full, p1, p2, p3, p4] = if z.abs() <= 1.0 {
+            phi_doubled(half)
+        } else {
+            phi_functions(z)
+        };
         let (f, g) = if z.abs() <= 1.0 {
             (
                 [p1 - 3.0 * p2 + 4.0 * p3, p2 - 2.0 * p3, 4.0 * p3 - p2],
@@ -589,6 +608,17 @@ mod tests {
                     (ph - pe).abs() < 1e-15 && (vh - ve).abs() < 1e-13,
                     "{lambda} {h}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn doubled_phi_functions_match_the_series() {
+        for x in [-0.5, -0.21, -1e-3, 0.0, 1e-4, 0.3, 0.5] {
+            let d = phi_doubled(phi_functions(x));
+            let s = phi_functions(2.0 * x);
+            for (a, b) in d.iter().zip(&s) {
+                assert!((a / b - 1.0).abs() < 4e-16, "{x}: {d:?} vs {s:?}");
             }
         }
     }

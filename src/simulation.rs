@@ -45,6 +45,8 @@
 //! | ETD on w only, touchdown graded, X summed per step (before) | 2.05e-4 | 2.83e-5 |
 //! | this scheme | 5.4e-6 | 6.8e-7 |
 //!
+//! Other road seeds (`--seed`): 5.4e-6 .. 1.5e-5 over seeds 1-8 at 1 ms.
+//!
 //! Over 1000 s the figure is set by episodes of repeated long flights and hard impacts (on
 //! seed 1 around 212-237 s) in which a perturbation of the centre-of-mass velocity grows by up
 //! to 1000x in a1 before it decays again: any error made shortly before is amplified. Without
@@ -167,23 +169,24 @@ impl SuspensionModes {
 const GRID_STEP_MATCH: f64 = 1e-12;
 
 /// ETDRK4 coefficients of the damper mode for a step of `h` s: those of the grid step `grid_h`
-/// kept in `cache` (refreshed when the damping changed), others computed on the spot.
+/// and of its half (the impact rule's step) kept in `cache` (refreshed when the damping
+/// changed), others computed on the spot.
 fn etd_for(
-    cache: &mut EtdCoefficients,
+    cache: &mut [EtdCoefficients; 2],
     coef: &Coefficients,
     grid_h: f64,
     h: f64,
 ) -> EtdCoefficients {
     let lambda = dynamics::damper_rate(coef);
-    if (h - grid_h).abs() <= GRID_STEP_MATCH * grid_h {
-        let h = grid_h;
-        if cache.lambda != lambda || cache.h != h {
-            *cache = EtdCoefficients::new(lambda, h);
+    for (slot, length) in cache.iter_mut().zip([grid_h, FAST_CONTACT_STEP * grid_h]) {
+        if (h - length).abs() <= GRID_STEP_MATCH * length {
+            if slot.lambda != lambda || slot.h != length {
+                *slot = EtdCoefficients::new(lambda, length);
+            }
+            return *slot;
         }
-        *cache
-    } else {
-        EtdCoefficients::new(lambda, h)
     }
+    EtdCoefficients::new(lambda, h)
 }
 
 /// Clearance m below which a wheel in flight counts as possibly touching down within a step
@@ -234,8 +237,9 @@ pub struct Simulation {
     now_time: f64,
     /// The inputs at the start (they define the static equilibrium and the modes).
     initial_inputs: Inputs,
-    /// ETDRK4 coefficients of the full grid step (derived from the parameters, kept in step).
-    etd_grid: EtdCoefficients,
+    /// ETDRK4 coefficients of the full grid step and of its half (derived from the
+    /// parameters, kept in step; see `etd_for`).
+    etd_grid: [EtdCoefficients; 2],
     /// Time s and distance travelled m at the start of the current `advance`: within it the
     /// speed is constant and `X(t) = X_a + v*(t - t_a)` exactly, so that X carries one
     /// rounding per communication step, not one per internal step (which would shift the
@@ -407,7 +411,8 @@ impl Simulation {
             peaks: Peaks::default(),
             now: Stage::default(),
             now_time: f64::NAN,
-            etd_grid: EtdCoefficients::new(dynamics::damper_rate(&coef), params.h_max),
+            etd_grid: [1.0, FAST_CONTACT_STEP]
+                .map(|f| EtdCoefficients::new(dynamics::damper_rate(&coef), f * params.h_max)),
             anchor: (t0, x_start),
             flight: None,
             initial_inputs: inputs,
@@ -1273,14 +1278,21 @@ mod tests {
     #[test]
     fn grid_step_coefficients_are_kept_and_refreshed() {
         let coef = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
-        let mut cache = EtdCoefficients::new(0.0, 1.0);
+        let mut cache = [EtdCoefficients::new(0.0, 1.0); 2];
         let a = etd_for(&mut cache, &coef, 1e-3, 1e-3 * (1.0 + 1e-14));
         assert_eq!(a, EtdCoefficients::new(dynamics::damper_rate(&coef), 1e-3));
-        assert_eq!(cache, a);
+        assert_eq!(cache[0], a);
+        let half = etd_for(&mut cache, &coef, 1e-3, 0.5e-3);
+        assert_eq!(
+            half,
+            EtdCoefficients::new(dynamics::damper_rate(&coef), 0.5e-3)
+        );
+        assert_eq!(cache[1], half);
         let b = etd_for(&mut cache, &coef, 1e-3, 4e-4);
         assert_eq!(b, EtdCoefficients::new(dynamics::damper_rate(&coef), 4e-4));
         assert_eq!(
-            cache, a,
+            cache,
+            [a, half],
             "partial steps do not replace the grid step's coefficients"
         );
         let stiffer = Coefficients { c: 1000.0, ..coef };

@@ -6,7 +6,7 @@
 //! internal step, relative to the RMS of a1.
 //!
 //! Usage: `cargo run --release --bin bench -- [--duration 1000] [--reference-duration 100]
-//! [--h-max 0.001] [--only Soil/paper] [--dump FILE]`
+//! [--h-max 0.001] [--seed 1] [--only Soil/paper] [--dump FILE]`
 //!
 //! `--dump FILE` writes the a1 samples (m/s^2, 1 ms apart) of every case's error run, one case
 //! per line in full precision, to compare builds bit for bit.
@@ -48,8 +48,9 @@ fn main() {
     let duration = arg("--duration", 1000.0);
     let ref_duration = arg("--reference-duration", 100.0);
     let h_max = arg("--h-max", Params::default().h_max);
+    let seed = arg("--seed", f64::from(Params::default().seed)) as i32;
     println!(
-        "default scenario (class E, 10 km/h, lunar nominal soil), h_max = {h_max} s; throughput over {duration} s, error over {ref_duration} s against h_max/16"
+        "default scenario (class E, 10 km/h, lunar nominal soil, road seed {seed}), h_max = {h_max} s; throughput over {duration} s, error over {ref_duration} s against h_max/16"
     );
     println!(
         "{:<16} {:<22} {:>14} {:>16}",
@@ -85,6 +86,7 @@ fn main() {
             contact_model: cm,
             load_law: law,
             h_max,
+            seed,
             ..Params::default()
         };
         let fine = Params {
