@@ -78,6 +78,24 @@ pub struct FlightPropagator {
     pub half: Propagator,
     /// Over `h`.
     pub full: Propagator,
+    /// What the metric integrals and the clearance check need at `h/2`, each as a row over
+    /// `[x(0), F_ext, 1]`: the wheel height y2 (m), the suspension deflection d (m), the sprung
+    /// acceleration a1 and the Wk-weighted acceleration a_w (m/s^2). Four dot products
+    /// instead of the whole state.
+    pub mid: [[f64; N_LIN + 2]; 4],
+}
+
+/// The values of `FlightPropagator::mid` at the middle of a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MidPoint {
+    /// Wheel-centre height, m.
+    pub y2: f64,
+    /// Suspension deflection y1 - y2, m.
+    pub d: f64,
+    /// Sprung-mass acceleration, m/s^2.
+    pub a1: f64,
+    /// Wk-weighted sprung acceleration, m/s^2.
+    pub a_w: f64,
 }
 
 /// The system matrix `A` and the forcing columns `b_F` (per N), `b_W` of the flying quarter car
@@ -157,12 +175,81 @@ impl FlightPropagator {
     /// are not finite (the caller then integrates flights like contact).
     pub fn new(coef: &Coefficients, wk: &WkFilter, h: f64) -> Option<FlightPropagator> {
         let a = system(coef, wk);
+        let half = propagator(&a, 0.5 * h)?;
+        let mid = mid_rows(&half, coef, wk);
         Some(FlightPropagator {
             h,
-            half: propagator(&a, 0.5 * h)?,
+            half,
             full: propagator(&a, h)?,
+            mid,
         })
     }
+
+    /// The state's functionals of `mid` after `h/2` from `x0` with external force `f_ext` N.
+    #[inline]
+    pub fn mid_point(&self, x0: &[f64; N_LIN], f_ext: f64) -> MidPoint {
+        let dot = |row: &[f64; N_LIN + 2]| {
+            let mut s = row[N_LIN] * f_ext + row[N_LIN + 1];
+            for (a, b) in row.iter().zip(x0) {
+                s += a * b;
+            }
+            s
+        };
+        MidPoint {
+            y2: dot(&self.mid[0]),
+            d: dot(&self.mid[1]),
+            a1: dot(&self.mid[2]),
+            a_w: dot(&self.mid[3]),
+        }
+    }
+}
+
+/// Rows of y2, d, a1 and a_w over `[x(0), F_ext, 1]` after the step of `p`.
+fn mid_rows(p: &Propagator, coef: &Coefficients, wk: &WkFilter) -> [[f64; N_LIN + 2]; 4] {
+    // Row of state i of the propagated state.
+    let row = |i: usize| {
+        let mut r = [0.0; N_LIN + 2];
+        for (j, rj) in r.iter_mut().take(N_LIN).enumerate() {
+            *rj = if i < 4 {
+                if j < 4 { p.mech[j][i] } else { 0.0 }
+            } else {
+                p.wk[j][i - 4]
+            };
+        }
+        r[N_LIN] = p.g[0][i];
+        r[N_LIN + 1] = p.g[1][i];
+        r
+    };
+    let combine = |terms: &[(f64, [f64; N_LIN + 2])]| {
+        let mut r = [0.0; N_LIN + 2];
+        for (w, t) in terms {
+            for (a, b) in r.iter_mut().zip(t) {
+                *a += w * b;
+            }
+        }
+        r
+    };
+    let (y1, v1, y2, v2) = (row(0), row(1), row(2), row(3));
+    let d = combine(&[(1.0, y1), (-1.0, y2)]);
+    let mut force = [0.0; N_LIN + 2];
+    force[N_LIN] = coef.inv_m1;
+    let a1 = combine(&[
+        (1.0, force),
+        (-coef.k * coef.inv_m1, d),
+        (-coef.c * coef.inv_m1, v1),
+        (coef.c * coef.inv_m1, v2),
+    ]);
+    // The filter's output is linear in (state, input): its coefficients by probing.
+    let mut rate = [0.0; WkFilter::ORDER];
+    let out_u = wk.derivatives_and_output(&[0.0; WkFilter::ORDER], 1.0, &mut rate);
+    let mut terms = vec![(out_u, a1)];
+    for i in 0..WkFilter::ORDER {
+        let mut e = [0.0; WkFilter::ORDER];
+        e[i] = 1.0;
+        terms.push((wk.derivatives_and_output(&e, 0.0, &mut rate), row(4 + i)));
+    }
+    let a_w = combine(&terms);
+    [y2, d, a1, a_w]
 }
 
 #[cfg(test)]
@@ -237,6 +324,31 @@ mod tests {
                     "state {i}: {exact:?} vs {fine:?}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn mid_point_functionals_match_the_half_step_state() {
+        let (c, wk) = (coef(), WkFilter::new());
+        let p = FlightPropagator::new(&c, &wk, 1e-3).expect("finite");
+        let mut x0 = [0.0; N_LIN];
+        x0[..4].copy_from_slice(&[0.43, -0.8, 0.40, 1.9]);
+        for (i, v) in x0[4..].iter_mut().enumerate() {
+            *v = 0.3 * (i as f64 - 3.5);
+        }
+        let f = 25.0;
+        let m = p.mid_point(&x0, f);
+        let x = p.half.apply(&x0, f);
+        let d = x[0] - x[2];
+        let a1 = (f - c.k * d - c.c * (x[1] - x[3])) / c.m1;
+        let mut w = [0.0; WkFilter::ORDER];
+        w.copy_from_slice(&x[4..]);
+        let a_w = wk.output(&w, a1);
+        for (got, want) in [(m.y2, x[2]), (m.d, d), (m.a1, a1), (m.a_w, a_w)] {
+            assert!(
+                (got - want).abs() < 1e-12 * (1.0 + want.abs()),
+                "{m:?} vs {x:?}"
+            );
         }
     }
 

@@ -83,14 +83,16 @@ use crate::terramechanics::LoadLaw;
 /// since touchdown (estimated as `z/z'`), down to this length (1/16, 1/16, 1/8, ... 1).
 const EVENT_GRADING: f64 = 1.0 / 16.0;
 
-/// In contact a step is at most this fraction of the contact's time scale `z/|z'|` (m, m/s
-/// at the step's start), down to `EVENT_GRADING*h_max`. `Fz ~ z^1.5` has derivatives of order
-/// k ~ `Fz*(z'/z)^k`, so near a touchdown (where `z/z'` is the time since it) and near a
-/// lift-off (the time left to it) the steps shrink geometrically towards the singular point
-/// and grow away from it. A step of length `s` ending at the singular point leaves ~
-/// `0.0024*C*s^2.5` in the wheel's velocity (Simpson's rule on `tau^1.5`), one that ends
-/// `d` before it ~`2e-4*C*s^5/d^2.5`: without this rule the lift-offs made the largest local
-/// errors and the error fell only as h^2.5.
+/// While the rim leaves the soil (z' < 0) a step is at most this fraction of the contact's time
+/// scale `z/|z'|` (m, m/s at the step's start), down to `EVENT_GRADING*h_max`; while it enters
+/// (z' >= 0) at most `z/z'` itself. `Fz ~ z^1.5` has derivatives of order k ~
+/// `Fz*(z'/z)^k`, and `z/|z'|` is the time left to a lift-off just before it and the time
+/// since a touchdown just after it: the steps shrink geometrically (by 0.8) towards a lift-off
+/// and double away from a touchdown. A step of length `s` ending at the singular point leaves
+/// ~`0.0024*C*s^2.5` in the wheel's velocity (Simpson's rule on `tau^1.5`), one that ends `d`
+/// before it ~`2e-4*C*s^5/d^2.5`: without this rule the lift-offs made the largest local
+/// errors and the error fell only as h^2.5. (The same fraction after touchdowns cost 5 % more
+/// steps for a 10 % smaller error.)
 const CONTACT_SCALE_FRACTION: f64 = 0.2;
 
 /// In contact, while the rim enters or leaves the soil faster than this (|z'|, m/s), steps
@@ -235,6 +237,8 @@ pub struct Simulation {
     now: Stage,
     /// Time at which `now` was evaluated, s (NaN: not valid).
     now_time: f64,
+    /// `now` was evaluated by `refresh_now` (every output, the motion resistance included).
+    now_full: bool,
     /// The inputs at the start (they define the static equilibrium and the modes).
     initial_inputs: Inputs,
     /// ETDRK4 coefficients of the full grid step and of its half (derived from the
@@ -411,6 +415,7 @@ impl Simulation {
             peaks: Peaks::default(),
             now: Stage::default(),
             now_time: f64::NAN,
+            now_full: false,
             etd_grid: [1.0, FAST_CONTACT_STEP]
                 .map(|f| EtdCoefficients::new(dynamics::damper_rate(&coef), f * params.h_max)),
             anchor: (t0, x_start),
@@ -565,6 +570,7 @@ impl Simulation {
             self.now = s;
             // Valid for the current state only while it is not advanced (see below).
             self.now_time = t;
+            self.now_full = false;
         }
         if self.flight_step(limit, limit_on_grid) {
             return Ok(());
@@ -591,6 +597,13 @@ impl Simulation {
         let hh = 0.5 * h;
         let etd = etd_for(&mut self.etd_grid, &self.coef, self.grid.h, h);
         let modes = SuspensionModes::new(&self.coef, etd.lambda);
+        // The step crosses no road node (it may end on one): on the point soil its stages
+        // evaluate the segment as a line through the first stage's ground sample.
+        if let Contact::Soil { .. } = self.contact {
+            let g = &self.now.instant.contact;
+            let slope = if v > 0.0 { (g.rate + m0[3]) / v } else { 0.0 };
+            self.terrain.hold_segment(x0, g.ground, slope, travel(end));
+        }
         let mut env = Environment {
             coef: &self.coef,
             inputs: &self.inputs,
@@ -634,6 +647,7 @@ impl Simulation {
         let m4 = modes.physical(u4);
         let s4 = dynamics::stage::<false>(end, &m4, travel(end), &wk, &mut env);
         let f4 = modes.forcing(&m4, s4.instant.a1, s4.instant.a2);
+        self.terrain.release_segment();
         // Combination.
         let h6 = h / 6.0;
         let (yc, vc) = free.full(u0[0], u0[1], [f1[0], f2[0], f3[0], f4[0]]);
@@ -706,7 +720,7 @@ impl Simulation {
         x0[..4].copy_from_slice(&x[dynamics::Y1..=dynamics::V2]);
         x0[4..].copy_from_slice(&x[dynamics::WK..dynamics::I_AW2]);
         let f_ext = self.inputs.f_ext;
-        let xm = fp.half.apply(&x0, f_ext);
+        let mid = fp.mid_point(&x0, f_ext);
         let x1 = fp.full.apply(&x0, f_ext);
         let v = self.inputs.v;
         let (t_a, x_a) = self.anchor;
@@ -714,30 +728,42 @@ impl Simulation {
         let r = self.coef.r;
         // The wheel's height over the step: the parabola through the three exact points (its
         // error, ~jerk*h^3/72, is far below the margin), as y0 + p1*u + p2*u^2, u in [0, 1].
-        let (y0, ym, y1) = (x0[2], xm[2], x1[2]);
+        let (y0, ym, y1) = (x0[2], mid.y2, x1[2]);
         let (p1, p2) = (-3.0 * y0 + 4.0 * ym - y1, 2.0 * (y0 - 2.0 * ym + y1));
         // The clearance is the ground (linear in time between slope breaks) minus the rim:
         // a quadratic in u on each piece between breaks; its largest value on every piece
         // must stay below -FLIGHT_MARGIN.
         let (x_start, x_end) = (travel(t), travel(end));
+        // The end state, tentatively, and its instant (the next step's first stage and the
+        // outputs at the communication point, which `advance` then does not evaluate again).
+        let (saved_x, saved_now, saved_time) = (self.x, self.now, self.now_time);
+        self.x[dynamics::Y1..=dynamics::V2].copy_from_slice(&x1[..4]);
+        self.x[dynamics::X] = x_end;
+        self.x[dynamics::WK..dynamics::I_AW2].copy_from_slice(&x1[4..]);
+        self.t = end;
+        self.refresh_now();
+        let at_end = self.now.instant.contact;
+        let mut clear = at_end.fz == 0.0;
         let mut ua = 0.0;
         let mut za = c.sinkage;
         let mut xb = x_start;
-        loop {
-            let (ub, tb, xg) = match self.terrain.next_breakpoint(xb) {
+        while clear {
+            let (ub, zb) = match self.terrain.next_breakpoint(xb) {
                 Some(b) if b < x_end => {
                     let tb = t + (b - x_start) / v;
-                    ((tb - t) / (end - t), tb, b)
+                    let ub = (tb - t) / (end - t);
+                    let Some(g) =
+                        self.contact
+                            .ground_height(b, v, tb, &mut self.terrain, &self.grid)
+                    else {
+                        clear = false;
+                        break;
+                    };
+                    xb = b;
+                    (ub, g - (y0 + (p1 + p2 * ub) * ub - r))
                 }
-                _ => (1.0, end, x_end),
+                _ => (1.0, at_end.sinkage),
             };
-            let Some(g) = self
-                .contact
-                .ground_height(xg, v, tb, &mut self.terrain, &self.grid)
-            else {
-                return false;
-            };
-            let zb = g - (y0 + (p1 + p2 * ub) * ub - r);
             // z(u) = za + s*(u - ua) - p2*(u - ua)*(u - ub) on [ua, ub].
             let s = (zb - za) / (ub - ua).max(f64::MIN_POSITIVE);
             let mut top = za.max(zb);
@@ -749,30 +775,24 @@ impl Simulation {
             }
             // (NaN counts as touching.)
             if top.is_nan() || top >= -FLIGHT_MARGIN {
-                return false;
+                clear = false;
             }
             if ub >= 1.0 {
                 break;
             }
-            (ua, za, xb) = (ub, zb, xg);
+            (ua, za) = (ub, zb);
         }
         let h = end - t;
-        let im = self.flight_integrand(&xm);
-        let i1 = self.flight_integrand(&x1);
-        let i0 = self.now.integrand;
-        let mut next = self.x;
-        next[dynamics::Y1..=dynamics::V2].copy_from_slice(&x1[..4]);
-        next[dynamics::X] = x_end;
-        next[dynamics::WK..dynamics::I_AW2].copy_from_slice(&x1[4..]);
+        let im = Self::airborne_integrand(mid.a_w, mid.a1, mid.d);
+        let (i0, i1) = (saved_now.integrand, self.now.integrand);
         for j in 0..N_INT {
-            next[dynamics::I_AW2 + j] += h / 6.0 * (i0[j] + 4.0 * im[j] + i1[j]);
+            self.x[dynamics::I_AW2 + j] += h / 6.0 * (i0[j] + 4.0 * im[j] + i1[j]);
         }
-        if !next.iter().sum::<f64>().is_finite() {
+        if !(clear && self.x.iter().sum::<f64>().is_finite()) {
+            (self.x, self.t, self.now, self.now_time) = (saved_x, t, saved_now, saved_time);
             return false;
         }
         self.record_peaks(&now);
-        self.x = next;
-        self.t = end;
         let w = dynamics::wheel_state(end, &self.x, &self.inputs);
         self.contact
             .commit(self.coef.r, &w, &self.terrain, &self.grid);
@@ -782,17 +802,9 @@ impl Simulation {
         true
     }
 
-    /// Integrands of the metric integrals for a flying wheel at the propagated state `xs`
-    /// (`[y1, v1, y2, v2, wk]`): no contact force, no sinkage, airborne.
-    fn flight_integrand(&self, xs: &[f64; N_LIN]) -> dynamics::Integrands {
-        let c = &self.coef;
-        let d = xs[0] - xs[2];
-        let spring = c.k * d + c.c * (xs[1] - xs[3]);
-        let a1 = (self.inputs.f_ext - spring) * c.inv_m1;
-        let mut wk = [0.0; WkFilter::ORDER];
-        wk.copy_from_slice(&xs[4..]);
-        let mut rate = [0.0; WkFilter::ORDER];
-        let a_w = self.wk.derivatives_and_output(&wk, a1, &mut rate);
+    /// Integrands of the metric integrals for a flying wheel with weighted and unweighted
+    /// sprung accelerations `a_w`, `a1` m/s^2 and suspension deflection `d` m.
+    fn airborne_integrand(a_w: f64, a1: f64, d: f64) -> dynamics::Integrands {
         let aw2 = a_w * a_w;
         [aw2, aw2 * aw2, a1 * a1, 0.0, 0.0, d * d, 0.0, 1.0]
     }
@@ -814,7 +826,12 @@ impl Simulation {
         if z > 0.0 && point_soil {
             // In contact: Fz ~ z^1.5 changes on the time scale z/|z'| (the time since the
             // touchdown just after it, the time left to the lift-off just before it).
-            let mut cap = (EVENT_GRADING * hg).max(CONTACT_SCALE_FRACTION * z / rate.abs());
+            let scale = if rate < 0.0 {
+                CONTACT_SCALE_FRACTION * z / -rate
+            } else {
+                z / rate
+            };
+            let mut cap = (EVENT_GRADING * hg).max(scale);
             if rate.abs() > FAST_CONTACT_RATE {
                 cap = cap.min(FAST_CONTACT_STEP * hg);
             }
@@ -928,13 +945,17 @@ impl Simulation {
         );
         self.terrain.set_ahead(false);
         self.now_time = self.t;
+        self.now_full = true;
     }
 
     /// Re-evaluates the current instant after a step and counts it in the peaks. Setting an
     /// input re-evaluates the instant too (`refresh_now`) but is no part of the trajectory, so
     /// it does not touch the peaks.
     fn refresh_and_record(&mut self) {
-        self.refresh_now();
+        // A flight step evaluated its end already (same state, time and inputs).
+        if !(self.now_full && self.now_time == self.t) {
+            self.refresh_now();
+        }
         let now = self.now.instant;
         self.record_peaks(&now);
     }

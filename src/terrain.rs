@@ -16,6 +16,10 @@ pub const HARMONIC_BANDS: usize = 1000;
 /// Half-width of the central difference used for profile slopes, as a fraction of the road grid.
 const SLOPE_FRACTION: f64 = 1e-3;
 
+/// Distance in road-grid spacings within which a point counts as on a node of a
+/// piecewise-linear profile (`next_breakpoint`, `hold_segment`).
+const NODE_TOLERANCE: f64 = 1e-9;
+
 /// A distance-domain road profile.
 #[derive(Clone, Debug)]
 pub enum ProfileRoad {
@@ -65,6 +69,9 @@ pub enum Terrain {
         /// Evaluate the AR(1) road's slope as its right limit at nodes (see
         /// [`Terrain::set_ahead`]).
         ahead: bool,
+        /// The AR(1) segment held for the stages of one internal step (see
+        /// [`Terrain::hold_segment`]).
+        segment: Option<LinearSegment>,
     },
     /// The time-filter road.
     TimeFilter(TimeFilterTrack),
@@ -73,6 +80,17 @@ pub enum Terrain {
 }
 
 /// Ground height under the wheel and its rate of change.
+/// One linear piece of a piecewise-linear profile: `q(x) = height + slope*(x - x0)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearSegment {
+    /// Where the piece is anchored, m.
+    pub x0: f64,
+    /// Height at `x0`, m.
+    pub height: f64,
+    /// Slope dq/dx, -.
+    pub slope: f64,
+}
+
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GroundSample {
     /// Height, m.
@@ -91,6 +109,7 @@ impl Terrain {
             envelope: with_envelope.then(|| WheelEnvelope::new(params.r, params.dx_road)),
             dx: params.dx_road,
             ahead: false,
+            segment: None,
         };
         match params.road_method {
             RoadMethod::Ar1 => profile(ProfileRoad::Ar1(Ar1Road::new(
@@ -142,9 +161,15 @@ impl Terrain {
     }
 
     /// The undeformed ground under the wheel centre at distance `x`, time `t`, speed `v`.
-    #[inline]
+    #[inline(always)]
     pub fn ground(&mut self, x: f64, v: f64, t: f64, grid: &TimeGrid) -> GroundSample {
         match self {
+            Terrain::Profile {
+                segment: Some(seg), ..
+            } => GroundSample {
+                height: seg.height + seg.slope * (x - seg.x0),
+                rate: seg.slope * v,
+            },
             Terrain::Profile {
                 road, dx, ahead, ..
             } => profile_sample(road, x, v, *dx, *ahead),
@@ -209,7 +234,7 @@ impl Terrain {
             } => {
                 let s = x / dx;
                 let mut next = floor(s) + 1.0;
-                if (next - s) < 1e-9 {
+                if (next - s) < NODE_TOLERANCE {
                     next += 1.0;
                 }
                 Some(next * dx)
@@ -225,6 +250,40 @@ impl Terrain {
     pub fn set_ahead(&mut self, ahead: bool) {
         if let Terrain::Profile { ahead: a, .. } = self {
             *a = ahead;
+        }
+    }
+
+    /// For the stages of an internal step from `x0` to `x_end` m that crosses no node of the
+    /// AR(1) road (it may end on one): [`Terrain::ground`] then evaluates the segment the step
+    /// starts on as the line `height + slope*(x - x0)` (m, -; the caller's sample of the ground
+    /// at `x0` on the segment ahead, e.g. from the step's first stage) instead of looking it
+    /// up, which is the same function to rounding, and at an end on a node gives the left limit
+    /// of the slope, the one the step integrates. Returns whether it holds one (AR(1) roads
+    /// without the rigid envelope, finite values); [`Terrain::release_segment`] ends it.
+    pub fn hold_segment(&mut self, x0: f64, height: f64, slope: f64, x_end: f64) -> bool {
+        let next = self.next_breakpoint(x0);
+        if let Terrain::Profile {
+            road: ProfileRoad::Ar1(_),
+            envelope: None,
+            dx,
+            segment,
+            ..
+        } = self
+            && let Some(next) = next
+            && x_end <= next + NODE_TOLERANCE * *dx
+            && height.is_finite()
+            && slope.is_finite()
+        {
+            *segment = Some(LinearSegment { x0, height, slope });
+            return true;
+        }
+        false
+    }
+
+    /// Ends [`Terrain::hold_segment`].
+    pub fn release_segment(&mut self) {
+        if let Terrain::Profile { segment, .. } = self {
+            *segment = None;
         }
     }
 
