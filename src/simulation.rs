@@ -83,16 +83,16 @@ use crate::terramechanics::LoadLaw;
 /// since touchdown (estimated as `z/z'`), down to this length (1/16, 1/16, 1/8, ... 1).
 const EVENT_GRADING: f64 = 1.0 / 16.0;
 
-/// While the rim leaves the soil (z' < 0) a step is at most this fraction of the contact's time
-/// scale `z/|z'|` (m, m/s at the step's start), down to `EVENT_GRADING*h_max`; while it enters
-/// (z' >= 0) at most `z/z'` itself. `Fz ~ z^1.5` has derivatives of order k ~
-/// `Fz*(z'/z)^k`, and `z/|z'|` is the time left to a lift-off just before it and the time
+/// In contact a step is at most this fraction of the contact's time scale `z/|z'|` (m, m/s
+/// at the step's start), down to `EVENT_GRADING*h_max`. `Fz ~ z^1.5` has derivatives of order
+/// k ~ `Fz*(z'/z)^k`, and `z/|z'|` is the time left to a lift-off just before it and the time
 /// since a touchdown just after it: the steps shrink geometrically (by 0.8) towards a lift-off
-/// and double away from a touchdown. A step of length `s` ending at the singular point leaves
-/// ~`0.0024*C*s^2.5` in the wheel's velocity (Simpson's rule on `tau^1.5`), one that ends `d`
-/// before it ~`2e-4*C*s^5/d^2.5`: without this rule the lift-offs made the largest local
-/// errors and the error fell only as h^2.5. (The same fraction after touchdowns cost 5 % more
-/// steps for a 10 % smaller error.)
+/// and grow (by 1.2) away from a touchdown. A step of length `s` ending at the singular point
+/// leaves ~`0.0024*C*s^2.5` in the wheel's velocity (Simpson's rule on `tau^1.5`), one that
+/// ends `d` before it ~`2e-4*C*s^5/d^2.5`: without this rule the lift-offs made the largest
+/// local errors and the error fell only as h^2.5. (Doubling the steps after a touchdown
+/// instead saves 4.5 % of the steps but raises the error over 1000 s on most road seeds, on
+/// seed 6 from 1.5e-5 to 2.4e-5.)
 const CONTACT_SCALE_FRACTION: f64 = 0.2;
 
 /// In contact, while the rim enters or leaves the soil faster than this (|z'|, m/s), steps
@@ -826,12 +826,7 @@ impl Simulation {
         if z > 0.0 && point_soil {
             // In contact: Fz ~ z^1.5 changes on the time scale z/|z'| (the time since the
             // touchdown just after it, the time left to the lift-off just before it).
-            let scale = if rate < 0.0 {
-                CONTACT_SCALE_FRACTION * z / -rate
-            } else {
-                z / rate
-            };
-            let mut cap = (EVENT_GRADING * hg).max(scale);
+            let mut cap = (EVENT_GRADING * hg).max(CONTACT_SCALE_FRACTION * z / rate.abs());
             if rate.abs() > FAST_CONTACT_RATE {
                 cap = cap.min(FAST_CONTACT_STEP * hg);
             }
