@@ -170,16 +170,10 @@ impl SuspensionModes {
 /// coefficients (grid intervals differ from `h_max` by the rounding of `t0 + k*h_max`).
 const GRID_STEP_MATCH: f64 = 1e-12;
 
-/// ETDRK4 coefficients of the damper mode for a step of `h` s: those of the grid step `grid_h`
-/// and of its half (the impact rule's step) kept in `cache` (refreshed when the damping
-/// changed), others computed on the spot.
-fn etd_for(
-    cache: &mut [EtdCoefficients; 2],
-    coef: &Coefficients,
-    grid_h: f64,
-    h: f64,
-) -> EtdCoefficients {
-    let lambda = dynamics::damper_rate(coef);
+/// ETDRK4 coefficients of the damper mode (rate `lambda` 1/s) for a step of `h` s: those of
+/// the grid step `grid_h` and of its half (the impact rule's step) kept in `cache` (refreshed
+/// when the damping changed), others computed on the spot.
+fn etd_for(cache: &mut [EtdCoefficients; 2], lambda: f64, grid_h: f64, h: f64) -> EtdCoefficients {
     for (slot, length) in cache.iter_mut().zip([grid_h, FAST_CONTACT_STEP * grid_h]) {
         if (h - length).abs() <= GRID_STEP_MATCH * length {
             if slot.lambda != lambda || slot.h != length {
@@ -217,6 +211,21 @@ struct Peaks {
     z: f64,
 }
 
+/// The right-hand side's view of a [`Simulation`] `$s`, borrowing its fields one by one (so
+/// that a stage can be written straight into another field, e.g. `now`).
+macro_rules! environment {
+    ($s:ident) => {
+        Environment {
+            coef: &$s.coef,
+            inputs: &$s.inputs,
+            contact: &$s.contact,
+            terrain: &mut $s.terrain,
+            grid: &$s.grid,
+            wk: &$s.wk,
+        }
+    };
+}
+
 /// A running simulation of the quarter car.
 #[derive(Clone, Debug)]
 pub struct Simulation {
@@ -244,6 +253,9 @@ pub struct Simulation {
     /// ETDRK4 coefficients of the full grid step and of its half (derived from the
     /// parameters, kept in step; see `etd_for`).
     etd_grid: [EtdCoefficients; 2],
+    /// The modal coordinates of the suspension (derived from the parameters by
+    /// `refresh_schemes`).
+    modes: SuspensionModes,
     /// Time s and distance travelled m at the start of the current `advance`: within it the
     /// speed is constant and `X(t) = X_a + v*(t - t_a)` exactly, so that X carries one
     /// rounding per communication step, not one per internal step (which would shift the
@@ -419,11 +431,12 @@ impl Simulation {
             etd_grid: [1.0, FAST_CONTACT_STEP]
                 .map(|f| EtdCoefficients::new(dynamics::damper_rate(&coef), f * params.h_max)),
             anchor: (t0, x_start),
+            modes: SuspensionModes::new(&coef, dynamics::damper_rate(&coef)),
             flight: None,
             initial_inputs: inputs,
             statics,
         };
-        sim.flight = sim.flight_propagator();
+        sim.refresh_schemes();
         sim.refresh_and_record();
         Ok(sim)
     }
@@ -480,9 +493,20 @@ impl Simulation {
         self.params = p;
         self.coef.k = k;
         self.coef.c = c;
-        self.flight = self.flight_propagator();
+        self.refresh_schemes();
         self.refresh_now();
         Ok(())
+    }
+
+    /// Derives the stepping schemes from the current suspension: the modal coordinates, the
+    /// grid steps' ETDRK4 coefficients and the flight propagators.
+    fn refresh_schemes(&mut self) {
+        let lambda = dynamics::damper_rate(&self.coef);
+        self.modes = SuspensionModes::new(&self.coef, lambda);
+        for (slot, f) in self.etd_grid.iter_mut().zip([1.0, FAST_CONTACT_STEP]) {
+            *slot = EtdCoefficients::new(lambda, f * self.grid.h);
+        }
+        self.flight = self.flight_propagator();
     }
 
     /// The flight propagators for the current suspension, where the contact model uses them.
@@ -564,7 +588,7 @@ impl Simulation {
         let reuse = self.now_time == t && !matches!(self.terrain, Terrain::TimeFilter(_));
         if !reuse {
             self.terrain.set_ahead(true);
-            let mut env = self.environment();
+            let mut env = environment!(self);
             let s = dynamics::stage::<false>(t, &m0, x0, &wk0, &mut env);
             self.terrain.set_ahead(false);
             self.now = s;
@@ -578,8 +602,9 @@ impl Simulation {
         let (mut end, mut on_grid) = (limit, limit_on_grid);
         // End the step where the wheel crosses a slope break of the road, if the contact feels it.
         let snap = TimeGrid::SNAP * self.grid.h;
+        let next_node = self.terrain.next_breakpoint(x0);
         if v > 0.0
-            && let Some(xb) = self.terrain.next_breakpoint(x0)
+            && let Some(xb) = next_node
         {
             let tb = t + (xb - x0) / v;
             if tb < end - snap && self.kink_matters(xb, tb - t, end - t) {
@@ -595,23 +620,17 @@ impl Simulation {
         }
         let h = end - t;
         let hh = 0.5 * h;
-        let etd = etd_for(&mut self.etd_grid, &self.coef, self.grid.h, h);
-        let modes = SuspensionModes::new(&self.coef, etd.lambda);
+        let modes = self.modes;
+        let etd = etd_for(&mut self.etd_grid, modes.lambda, self.grid.h, h);
         // The step crosses no road node (it may end on one): on the point soil its stages
         // evaluate the segment as a line through the first stage's ground sample.
         if let Contact::Soil { .. } = self.contact {
             let g = &self.now.instant.contact;
             let slope = if v > 0.0 { (g.rate + m0[3]) / v } else { 0.0 };
-            self.terrain.hold_segment(x0, g.ground, slope, travel(end));
+            self.terrain
+                .hold_segment(x0, next_node, g.ground, slope, travel(end));
         }
-        let mut env = Environment {
-            coef: &self.coef,
-            inputs: &self.inputs,
-            contact: &self.contact,
-            terrain: &mut self.terrain,
-            grid: &self.grid,
-            wk: &self.wk,
-        };
+        let mut env = environment!(self);
         let s1 = &self.now;
         let free = EtdCoefficients::free(h);
         // The stages: each pair's half step, then the last stage from the second half step.
@@ -734,14 +753,13 @@ impl Simulation {
         // a quadratic in u on each piece between breaks; its largest value on every piece
         // must stay below -FLIGHT_MARGIN.
         let (x_start, x_end) = (travel(t), travel(end));
-        // The end state, tentatively, and its instant (the next step's first stage and the
-        // outputs at the communication point, which `advance` then does not evaluate again).
-        let (saved_x, saved_now, saved_time) = (self.x, self.now, self.now_time);
-        self.x[dynamics::Y1..=dynamics::V2].copy_from_slice(&x1[..4]);
-        self.x[dynamics::X] = x_end;
-        self.x[dynamics::WK..dynamics::I_AW2].copy_from_slice(&x1[4..]);
-        self.t = end;
-        self.refresh_now();
+        // The end state and its instant (the next step's first stage and the outputs at the
+        // communication point, which `advance` then does not evaluate again).
+        // On failure `now` is evaluated again at the start (rare: ~1 in 3000 flight steps).
+        let i0 = self.now.integrand;
+        self.now = Self::full_stage_at(&mut environment!(self), end, &x1, x_end);
+        self.now_time = end;
+        self.now_full = true;
         let at_end = self.now.instant.contact;
         let mut clear = at_end.fz == 0.0;
         let mut ua = 0.0;
@@ -784,14 +802,21 @@ impl Simulation {
         }
         let h = end - t;
         let im = Self::airborne_integrand(mid.a_w, mid.a1, mid.d);
-        let (i0, i1) = (saved_now.integrand, self.now.integrand);
+        let i1 = &self.now.integrand;
+        let mut integrals = [0.0; N_INT];
         for j in 0..N_INT {
-            self.x[dynamics::I_AW2 + j] += h / 6.0 * (i0[j] + 4.0 * im[j] + i1[j]);
+            integrals[j] = self.x[dynamics::I_AW2 + j] + h / 6.0 * (i0[j] + 4.0 * im[j] + i1[j]);
         }
-        if !(clear && self.x.iter().sum::<f64>().is_finite()) {
-            (self.x, self.t, self.now, self.now_time) = (saved_x, t, saved_now, saved_time);
+        let sum = x1.iter().sum::<f64>() + x_end + integrals.iter().sum::<f64>();
+        if !(clear && sum.is_finite()) {
+            self.refresh_now();
             return false;
         }
+        self.x[dynamics::Y1..=dynamics::V2].copy_from_slice(&x1[..4]);
+        self.x[dynamics::X] = x_end;
+        self.x[dynamics::WK..dynamics::I_AW2].copy_from_slice(&x1[4..]);
+        self.x[dynamics::I_AW2..].copy_from_slice(&integrals);
+        self.t = end;
         self.record_peaks(&now);
         let w = dynamics::wheel_state(end, &self.x, &self.inputs);
         self.contact
@@ -848,18 +873,6 @@ impl Simulation {
         (end < h).then_some(end)
     }
 
-    /// The right-hand side's view of this simulation.
-    fn environment(&mut self) -> Environment<'_> {
-        Environment {
-            coef: &self.coef,
-            inputs: &self.inputs,
-            contact: &self.contact,
-            terrain: &mut self.terrain,
-            grid: &self.grid,
-            wk: &self.wk,
-        }
-    }
-
     /// Whether a step of `h` s from the current state (first stage in `now`) must end at
     /// the slope break of the road at `xb` m, reached after `tau_b` s. Only where the contact
     /// force feels the ground under the wheel centre: not on the hysteretic soil without soil
@@ -913,34 +926,31 @@ impl Simulation {
 
     /// Re-evaluates the instantaneous quantities at the current state and time.
     fn refresh_now(&mut self) {
-        let mut env = Environment {
-            coef: &self.coef,
-            inputs: &self.inputs,
-            contact: &self.contact,
-            terrain: &mut self.terrain,
-            grid: &self.grid,
-            wk: &self.wk,
-        };
-        let x = &self.x;
-        let mut wk = [0.0; WkFilter::ORDER];
-        wk.copy_from_slice(&x[dynamics::WK..dynamics::I_AW2]);
-        // The next step's first stage: the road ahead of a node the wheel stands on.
-        env.terrain.set_ahead(true);
-        self.now = dynamics::stage::<true>(
-            self.t,
-            &[
-                x[dynamics::Y1],
-                x[dynamics::V1],
-                x[dynamics::Y2],
-                x[dynamics::V2],
-            ],
-            x[dynamics::X],
-            &wk,
-            &mut env,
-        );
-        self.terrain.set_ahead(false);
+        self.now = Self::full_stage(&mut environment!(self), self.t, &self.x);
         self.now_time = self.t;
         self.now_full = true;
+    }
+
+    /// The right-hand side in `env` with every output at time `t` s and state `x`, as the
+    /// first stage of a step from there (the road ahead of a node the wheel stands on).
+    #[inline(always)]
+    fn full_stage(env: &mut Environment<'_>, t: f64, x: &State) -> Stage {
+        let mut lin = [0.0; N_LIN];
+        lin[..4].copy_from_slice(&x[dynamics::Y1..=dynamics::V2]);
+        lin[4..].copy_from_slice(&x[dynamics::WK..dynamics::I_AW2]);
+        Self::full_stage_at(env, t, &lin, x[dynamics::X])
+    }
+
+    /// [`Simulation::full_stage`] for the state given as `[y1, v1, y2, v2, Wk states]`
+    /// (`flight::N_LIN` values) and distance travelled `x` m.
+    #[inline(always)]
+    fn full_stage_at(env: &mut Environment<'_>, t: f64, lin: &[f64; N_LIN], x: f64) -> Stage {
+        let mut wk = [0.0; WkFilter::ORDER];
+        wk.copy_from_slice(&lin[4..]);
+        env.terrain.set_ahead(true);
+        let s = dynamics::stage::<true>(t, &[lin[0], lin[1], lin[2], lin[3]], x, &wk, env);
+        env.terrain.set_ahead(false);
+        s
     }
 
     /// Re-evaluates the current instant after a step and counts it in the peaks. Setting an
@@ -1295,16 +1305,21 @@ mod tests {
     fn grid_step_coefficients_are_kept_and_refreshed() {
         let coef = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
         let mut cache = [EtdCoefficients::new(0.0, 1.0); 2];
-        let a = etd_for(&mut cache, &coef, 1e-3, 1e-3 * (1.0 + 1e-14));
+        let a = etd_for(
+            &mut cache,
+            dynamics::damper_rate(&coef),
+            1e-3,
+            1e-3 * (1.0 + 1e-14),
+        );
         assert_eq!(a, EtdCoefficients::new(dynamics::damper_rate(&coef), 1e-3));
         assert_eq!(cache[0], a);
-        let half = etd_for(&mut cache, &coef, 1e-3, 0.5e-3);
+        let half = etd_for(&mut cache, dynamics::damper_rate(&coef), 1e-3, 0.5e-3);
         assert_eq!(
             half,
             EtdCoefficients::new(dynamics::damper_rate(&coef), 0.5e-3)
         );
         assert_eq!(cache[1], half);
-        let b = etd_for(&mut cache, &coef, 1e-3, 4e-4);
+        let b = etd_for(&mut cache, dynamics::damper_rate(&coef), 1e-3, 4e-4);
         assert_eq!(b, EtdCoefficients::new(dynamics::damper_rate(&coef), 4e-4));
         assert_eq!(
             cache,
@@ -1312,8 +1327,29 @@ mod tests {
             "partial steps do not replace the grid step's coefficients"
         );
         let stiffer = Coefficients { c: 1000.0, ..coef };
-        let c = etd_for(&mut cache, &stiffer, 1e-3, 1e-3);
+        let c = etd_for(&mut cache, dynamics::damper_rate(&stiffer), 1e-3, 1e-3);
         assert_eq!(c.lambda, dynamics::damper_rate(&stiffer));
+    }
+
+    #[test]
+    fn set_suspension_refreshes_the_stepping_schemes() {
+        let mut sim = Simulation::new(&Params::default()).expect("start");
+        sim.set_suspension(8000.0, 3000.0)
+            .expect("valid suspension");
+        let fresh = {
+            let p = Params {
+                k: 8000.0,
+                c: 3000.0,
+                ..Params::default()
+            };
+            Simulation::new(&p).expect("start")
+        };
+        let lambda = dynamics::damper_rate(&fresh.coef);
+        assert_eq!(sim.modes.lambda, lambda);
+        assert_eq!(sim.modes.mu1, fresh.modes.mu1);
+        assert_eq!(sim.etd_grid, fresh.etd_grid);
+        assert_eq!(sim.etd_grid[0].lambda, lambda);
+        assert_eq!(sim.etd_grid[1].h, 0.5 * sim.grid.h);
     }
 
     #[test]

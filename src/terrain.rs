@@ -260,8 +260,16 @@ impl Terrain {
     /// up, which is the same function to rounding, and at an end on a node gives the left limit
     /// of the slope, the one the step integrates. Returns whether it holds one (AR(1) roads
     /// without the rigid envelope, finite values); [`Terrain::release_segment`] ends it.
-    pub fn hold_segment(&mut self, x0: f64, height: f64, slope: f64, x_end: f64) -> bool {
-        let next = self.next_breakpoint(x0);
+    /// `next` is the caller's [`Terrain::next_breakpoint`] of `x0` (computed once per step).
+    pub fn hold_segment(
+        &mut self,
+        x0: f64,
+        next: Option<f64>,
+        height: f64,
+        slope: f64,
+        x_end: f64,
+    ) -> bool {
+        debug_assert_eq!(next, self.next_breakpoint(x0));
         if let Terrain::Profile {
             road: ProfileRoad::Ar1(_),
             envelope: None,

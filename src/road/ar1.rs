@@ -13,8 +13,9 @@
 //! Storage: one checkpoint per block of 1024 nodes on each side of 0 (the value at the block's
 //! first node, filled in order from 0 by the same arithmetic as the blocks themselves, so a node
 //! has the same bits whatever the access order), and an LRU cache of 4 blocks of node values.
-//! Sequential access costs one block fill (1024 Gaussians) per 1024 nodes; the hot path (same
-//! block as the last call) is a floor, a compare and an interpolation. Checkpoints cost 8 bytes
+//! Sequential access costs one block fill (1024 Gaussians) per 1024 nodes (a fill of the
+//! last checkpointed block appends the next checkpoint); the hot path (same block as the last
+//! call) is a floor, a compare and an interpolation. Checkpoints cost 8 bytes
 //! per 1024 nodes (5 km at 1 cm: 4 kB) and 4096 per side are reserved up front, so a run of up to
 //! 42 km at 1 cm never allocates after construction.
 
@@ -157,6 +158,12 @@ impl Ar1Road {
             let q0 = cps[b];
             let out = &mut self.cache.data[base..base + WIDTH];
             fill_block(out, q0, b, self.phi, self.innov, self.seed, stream);
+            // The block's last value is the next checkpoint (same arithmetic, same bits): a
+            // walk in order then draws each Gaussian once, not once here and once in
+            // `extend_checkpoints`.
+            if cps.len() == b + 1 {
+                cps.push(out[BLOCK]);
+            }
         }
         base
     }
@@ -392,6 +399,27 @@ mod tests {
                 r.cache.data[base + BLOCK]
             };
             assert_eq!(end_of_prev.to_bits(), r.node(-b * BLOCK as i64).to_bits());
+        }
+    }
+
+    #[test]
+    fn block_fills_in_order_append_the_checkpoints() {
+        let mut walked = Ar1Road::new(spec(RoadClass::E), 0.01, 9);
+        for b in 0..6i64 {
+            walked.node(b * BLOCK as i64 + 7);
+            walked.node(-b * BLOCK as i64 - 7);
+            // Filling block b appended checkpoint b + 1 (nothing left to extend).
+            assert_eq!(walked.fwd.len(), b as usize + 2);
+            assert_eq!(walked.bwd.len(), b as usize + 2);
+        }
+        // The same checkpoints, bit for bit, as those of a road that jumped there at once.
+        let mut jumped = Ar1Road::new(spec(RoadClass::E), 0.01, 9);
+        jumped.node(6 * BLOCK as i64 + 7);
+        jumped.node(-6 * BLOCK as i64 - 7);
+        for (a, b) in [(&walked.fwd, &jumped.fwd), (&walked.bwd, &jumped.bwd)] {
+            for (x, y) in a.iter().zip(b.iter()) {
+                assert_eq!(x.to_bits(), y.to_bits());
+            }
         }
     }
 
