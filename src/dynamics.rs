@@ -339,6 +339,11 @@ pub struct EtdCoefficients {
     pub u4: f64,
 }
 
+/// 1/6 (a product is cheaper than a division; the steps' weights are exact to rounding).
+pub const SIXTH: f64 = 1.0 / 6.0;
+/// 1/3.
+const THIRD: f64 = 1.0 / 3.0;
+
 /// Powers kept in the Taylor series of `phi4` for `|x| <= 1/2` and for `|x| <= 1` (relative
 /// truncation error below 1e-16 in both ranges).
 const PHI4_TERMS: [usize; 2] = [13, 17];
@@ -392,7 +397,7 @@ fn phi_doubled([e, p1, p2, p3, p4]: [f64; 5]) -> [f64; 5] {
         0.5 * (e * p1 + p1),
         0.25 * (e * p2 + p1 + p2),
         0.125 * (e * p3 + 0.5 * p1 + p2 + p3),
-        0.0625 * (e * p4 + p1 / 6.0 + 0.5 * p2 + p3 + p4),
+        0.0625 * (e * p4 + p1 * SIXTH + 0.5 * p2 + p3 + p4),
     ]
 }
 
@@ -456,13 +461,13 @@ impl EtdCoefficients {
             e_half: 1.0,
             p_half: hh,
             e_full: 1.0,
-            w1: h / 6.0,
-            w23: h / 3.0,
-            w4: h / 6.0,
+            w1: h * SIXTH,
+            w23: h * THIRD,
+            w4: h * SIXTH,
             q_half: 0.5 * hh * hh,
             p_full: h,
-            u1: h2 / 6.0,
-            u23: h2 / 6.0,
+            u1: h2 * SIXTH,
+            u23: h2 * SIXTH,
             u4: 0.0,
         }
     }

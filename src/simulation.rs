@@ -167,8 +167,12 @@ impl SuspensionModes {
 }
 
 /// Relative difference from the grid step below which a step uses the grid step's ETDRK4
-/// coefficients (grid intervals differ from `h_max` by the rounding of `t0 + k*h_max`).
-const GRID_STEP_MATCH: f64 = 1e-12;
+/// coefficients. Grid intervals differ from `h_max` by the rounding of `t0 + k*h_max`: by
+/// 1e-11 relative at t = 100 s and 1e-10 at 1000 s for a 1 ms grid (so a tolerance of 1e-12
+/// matched grid steps only in the first seconds of a run). Using the grid step's weights for
+/// a step 1e-9 relative longer or shorter shifts its stage times by < 1e-12 s, orders of
+/// magnitude below the step's truncation error.
+const GRID_STEP_MATCH: f64 = 1e-9;
 
 /// ETDRK4 coefficients of the damper mode (rate `lambda` 1/s) for a step of `h` s: those of
 /// the grid step `grid_h` and of its half (the impact rule's step) kept in `cache` (refreshed
@@ -536,8 +540,11 @@ impl Simulation {
         let target = t + h;
         let snap = TimeGrid::SNAP * self.grid.h;
         self.anchor = (self.t, self.x[dynamics::X]);
+        // The grid interval [t_k, t_k+1) of the current time, followed from step to step: a
+        // step ends at its limit or farther than `snap` before it (nodes, events and the
+        // contact rules keep that distance), so only a completed grid step moves to the next.
+        let mut k = self.grid.interval_of(self.t);
         while target - self.t > snap {
-            let k = self.grid.interval_of(self.t);
             let next = self.grid.time(k + 1);
             let (end, on_grid) = if next > target + snap {
                 (target, false)
@@ -547,6 +554,10 @@ impl Simulation {
                 (next, true)
             };
             self.step(end, on_grid)?;
+            if on_grid && self.t == end {
+                k += 1;
+            }
+            debug_assert_eq!(k, self.grid.interval_of(self.t));
         }
         self.t = target;
         self.refresh_and_record();
@@ -668,7 +679,7 @@ impl Simulation {
         let f4 = modes.forcing(&m4, s4.instant.a1, s4.instant.a2);
         self.terrain.release_segment();
         // Combination.
-        let h6 = h / 6.0;
+        let h6 = h * dynamics::SIXTH;
         let (yc, vc) = free.full(u0[0], u0[1], [f1[0], f2[0], f3[0], f4[0]]);
         let (d, w) = etd.full(u0[2], u0[3], [f1[1], f2[1], f3[1], f4[1]]);
         let u1 = [yc, vc, d, w];
@@ -803,9 +814,10 @@ impl Simulation {
         let h = end - t;
         let im = Self::airborne_integrand(mid.a_w, mid.a1, mid.d);
         let i1 = &self.now.integrand;
+        let h6 = h * dynamics::SIXTH;
         let mut integrals = [0.0; N_INT];
         for j in 0..N_INT {
-            integrals[j] = self.x[dynamics::I_AW2 + j] + h / 6.0 * (i0[j] + 4.0 * im[j] + i1[j]);
+            integrals[j] = self.x[dynamics::I_AW2 + j] + h6 * (i0[j] + 4.0 * im[j] + i1[j]);
         }
         let sum = x1.iter().sum::<f64>() + x_end + integrals.iter().sum::<f64>();
         if !(clear && sum.is_finite()) {
@@ -1326,6 +1338,20 @@ mod tests {
             [a, half],
             "partial steps do not replace the grid step's coefficients"
         );
+        // Grid intervals late in a run, whose length carries the rounding of t.
+        for t in [100.0, 1000.0, 12_345.0] {
+            let k = (t / 1e-3f64).round();
+            let late = (k + 1.0) * 1e-3 - k * 1e-3;
+            assert_ne!(late, 1e-3);
+            let lambda = dynamics::damper_rate(&coef);
+            assert_eq!(etd_for(&mut cache, lambda, 1e-3, late), a, "t = {t}");
+            let half_late = (k * 1e-3 + 0.5e-3) - k * 1e-3;
+            assert_eq!(
+                etd_for(&mut cache, lambda, 1e-3, half_late),
+                half,
+                "t = {t}"
+            );
+        }
         let stiffer = Coefficients { c: 1000.0, ..coef };
         let c = etd_for(&mut cache, dynamics::damper_rate(&stiffer), 1e-3, 1e-3);
         assert_eq!(c.lambda, dynamics::damper_rate(&stiffer));
