@@ -230,6 +230,33 @@ pub fn stage<const FULL: bool>(
     }
 }
 
+/// Whether `c + b*tau + a*tau^2` (finite, `c != 0`) keeps the sign of `c` on `[0, t_max]`,
+/// shown without a square root or a division (the common case in `predict_crossing`, whose
+/// roots lie on the critical path of every step) and with a relative margin of `SIGN_MARGIN`
+/// far beyond rounding, so that it never hides a root the exact computation would find.
+#[inline(always)]
+fn keeps_sign(c: f64, b: f64, a: f64, t_max: f64) -> bool {
+    // In the sign of c: q(tau) = |c| + bb*tau + aa*tau^2 starts positive.
+    let (bb, aa) = if c > 0.0 { (b, a) } else { (-b, -a) };
+    let zc = c.abs();
+    let t = t_max.max(0.0);
+    let scale = zc + b.abs() * t + a.abs() * t * t;
+    let q_end = zc + bb * t + aa * t * t;
+    if q_end <= SIGN_MARGIN * scale {
+        return false;
+    }
+    // Concave, or rising at 0, or still falling at t_max: the minimum is at an end.
+    if aa <= 0.0 || bb >= 0.0 || -bb >= 2.0 * aa * t {
+        return true;
+    }
+    // Convex with its vertex inside: the minimum |c| - bb^2/(4 aa) > 0.
+    let (p, n) = (4.0 * aa * zc, bb * bb);
+    p - n > SIGN_MARGIN * (p + n)
+}
+
+/// Relative margin of [`keeps_sign`].
+const SIGN_MARGIN: f64 = 1e-9;
+
 /// Event indicator of the contact (for a later Model Exchange interface): the penetration of the
 /// rim into the ground, m; its sign changes at touchdown and lift-off.
 pub fn contact_indicator(instant: &Instant) -> f64 {
@@ -241,11 +268,20 @@ pub fn contact_indicator(instant: &Instant) -> f64 {
 /// zero; `None` if the prediction keeps its sign there, if `z` is 0 or anything is not finite.
 /// The integrator ends a step there so that touchdown and lift-off, where the contact force has
 /// a singular second derivative (`Fz ~ z^1.5`), fall on a step boundary instead of inside one.
+#[inline]
 pub fn predict_crossing(z: f64, rate: f64, accel: f64, tau_min: f64, tau_max: f64) -> Option<f64> {
     if !(z != 0.0 && z.is_finite() && rate.is_finite() && accel.is_finite()) {
         return None;
     }
     let (a, b, c) = (0.5 * accel, rate, z);
+    if keeps_sign(c, b, a, tau_max) {
+        return None;
+    }
+    earliest_root(c, b, a, tau_min, tau_max)
+}
+
+/// Earliest root of `c + b*tau + a*tau^2` in `(tau_min, tau_max)` (finite coefficients).
+fn earliest_root(c: f64, b: f64, a: f64, tau_min: f64, tau_max: f64) -> Option<f64> {
     let mut best: Option<f64> = None;
     let mut consider = |tau: f64| {
         if tau > tau_min && tau < tau_max && best.is_none_or(|t| tau < t) {
@@ -362,6 +398,25 @@ const PHI4_SERIES: [f64; 18] = {
     c
 };
 
+/// `phi4(x)` for `|x| <= 1/2` from its series to `x^13` by Estrin's scheme: the powers and
+/// the pairs of terms are independent, so the chain of dependent operations is 5 long
+/// instead of Horner's 14 (the steps' coefficients are computed for every partial step,
+/// where the chain's latency was a tenth of the run time).
+#[inline(always)]
+fn phi4_short(x: f64) -> f64 {
+    const _: () = assert!(PHI4_TERMS[0] == 13);
+    let c = &PHI4_SERIES;
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let x8 = x4 * x4;
+    let pair = |k: usize| c[k] + c[k + 1] * x;
+    let q0 = pair(0) + pair(2) * x2;
+    let q1 = pair(4) + pair(6) * x2;
+    let q2 = pair(8) + pair(10) * x2;
+    let q3 = pair(12);
+    (q0 + q1 * x4) + (q2 + q3 * x4) * x8
+}
+
 /// `[e^x, phi1(x), phi2(x), phi3(x), phi4(x)]`: for `|x| <= 1` with `phi_k(x) = 1/k! +
 /// x*phi_{k+1}(x)` from the series of `phi4` (no cancellation, no libm call); beyond, from
 /// `expm1` and the recurrence `phi_{k+1} = (phi_k - 1/k!)/x`, which loses at most a few bits for
@@ -369,11 +424,15 @@ const PHI4_SERIES: [f64; 18] = {
 #[inline]
 fn phi_functions(x: f64) -> [f64; 5] {
     if x.abs() <= 1.0 {
-        let terms = PHI4_TERMS[usize::from(x.abs() > 0.5)];
-        let mut p4 = 0.0;
-        for c in PHI4_SERIES[..=terms].iter().rev() {
-            p4 = p4 * x + c;
-        }
+        let p4 = if x.abs() <= 0.5 {
+            phi4_short(x)
+        } else {
+            let mut p4 = 0.0;
+            for c in PHI4_SERIES[..=PHI4_TERMS[1]].iter().rev() {
+                p4 = p4 * x + c;
+            }
+            p4
+        };
         let p3 = 1.0 / 6.0 + x * p4;
         let p2 = 0.5 + x * p3;
         let p1 = 1.0 + x * p2;
@@ -529,6 +588,47 @@ mod tests {
     }
 
     #[test]
+    fn sign_test_never_hides_a_root() {
+        // Pseudo-random quadratics of the sizes a contact indicator has (m, m/s, m/s^2 over a
+        // millisecond), tangents and near-tangents included.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut kept, mut rootless) = (0, 0);
+        for i in 0..200_000 {
+            let c = uniform() * 1e-3;
+            let b = uniform() * 3.0;
+            let t = 1e-3 * (0.5 + 0.5 * uniform().abs());
+            let a = if i % 4 == 0 {
+                // Tangent at a point inside the step, perturbed by 1e-12 relative.
+                b * b / (4.0 * c) * (1.0 + 1e-12 * uniform())
+            } else {
+                uniform() * 2e3
+            };
+            if c == 0.0 {
+                continue;
+            }
+            let exact = earliest_root(c, b, a, 0.0, t);
+            if keeps_sign(c, b, a, t) {
+                kept += 1;
+                assert_eq!(exact, None, "c {c} b {b} a {a} t {t}");
+            }
+            if exact.is_none() {
+                rootless += 1;
+            }
+        }
+        // And it answers most rootless cases itself.
+        assert!(
+            f64::from(kept) > 0.9 * f64::from(rootless),
+            "{kept} of {rootless}"
+        );
+    }
+
+    #[test]
     fn etd_weights_reduce_to_rk4_without_damping() {
         let h = 1e-3;
         let c = EtdCoefficients::new(0.0, h);
@@ -614,6 +714,19 @@ mod tests {
                     "{lambda} {h}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn estrin_phi4_matches_the_long_horner_series() {
+        for i in -50..=50 {
+            let x = f64::from(i) / 100.0;
+            let mut horner = 0.0;
+            for c in PHI4_SERIES.iter().rev() {
+                horner = horner * x + c;
+            }
+            let e = phi4_short(x);
+            assert!((e / horner - 1.0).abs() < 6e-16, "{x}: {e} vs {horner}");
         }
     }
 

@@ -266,6 +266,9 @@ pub struct Simulation {
     /// road under the wheel by up to 1e-5 m over 1000 s of 1e7 internal steps, a drift that
     /// depends on the step size).
     anchor: (f64, f64),
+    /// The grid, the time s at the end of the last `advance` and the index of its grid
+    /// interval (`TimeGrid::interval_of`), so that the next one need not divide to find it.
+    grid_position: (TimeGrid, f64, i64),
     /// Exact propagators of a flight over one grid step (point soil and rigid road; None for
     /// the hysteretic soil, whose force comes from its node grid, or if they are not finite).
     flight: Option<FlightPropagator>,
@@ -435,6 +438,7 @@ impl Simulation {
             etd_grid: [1.0, FAST_CONTACT_STEP]
                 .map(|f| EtdCoefficients::new(dynamics::damper_rate(&coef), f * params.h_max)),
             anchor: (t0, x_start),
+            grid_position: (grid, f64::NAN, 0),
             modes: SuspensionModes::new(&coef, dynamics::damper_rate(&coef)),
             flight: None,
             initial_inputs: inputs,
@@ -543,7 +547,10 @@ impl Simulation {
         // The grid interval [t_k, t_k+1) of the current time, followed from step to step: a
         // step ends at its limit or farther than `snap` before it (nodes, events and the
         // contact rules keep that distance), so only a completed grid step moves to the next.
-        let mut k = self.grid.interval_of(self.t);
+        let mut k = match self.grid_position {
+            (grid, time, k) if time == self.t && grid == self.grid => k,
+            _ => self.grid.interval_of(self.t),
+        };
         while target - self.t > snap {
             let next = self.grid.time(k + 1);
             let (end, on_grid) = if next > target + snap {
@@ -559,7 +566,12 @@ impl Simulation {
             }
             debug_assert_eq!(k, self.grid.interval_of(self.t));
         }
+        // The last step ended at `target` itself (the debug check above) unless none was due.
+        if self.t != target {
+            k = self.grid.interval_of(target);
+        }
         self.t = target;
+        self.grid_position = (self.grid, target, k);
         self.refresh_and_record();
         Ok(())
     }
@@ -1376,6 +1388,34 @@ mod tests {
         assert_eq!(sim.etd_grid, fresh.etd_grid);
         assert_eq!(sim.etd_grid[0].lambda, lambda);
         assert_eq!(sim.etd_grid[1].h, 0.5 * sim.grid.h);
+    }
+
+    #[test]
+    fn restoring_a_state_on_another_grid_continues_on_that_grid() {
+        // The grid position kept between calls of advance must follow a restored grid.
+        let p = Params::default();
+        let mut a = Simulation::start(&p, Inputs::default(), 1.75e-3).expect("start a");
+        let mut b = Simulation::new(&p).expect("start b");
+        let mut t = 1.75e-3;
+        for _ in 0..40 {
+            a.advance(t, 0.7e-3).expect("a");
+            t += 0.7e-3;
+        }
+        // b ends at the very same time, in grid interval 29 of its grid (28 of a's).
+        b.advance(0.0, a.time()).expect("b");
+        assert_eq!(b.time(), a.time());
+        let mut w = ByteWriter::new();
+        a.save(&mut w);
+        b.restore(&mut ByteReader::new(&w.buf)).expect("restore");
+        for _ in 0..30 {
+            a.advance(t, 0.7e-3).expect("a");
+            b.advance(t, 0.7e-3).expect("b");
+            t += 0.7e-3;
+            assert_eq!(a.time().to_bits(), b.time().to_bits());
+            for (x, y) in a.outputs().values.iter().zip(b.outputs().values.iter()) {
+                assert_eq!(x.to_bits(), y.to_bits(), "t = {t}");
+            }
+        }
     }
 
     #[test]

@@ -79,7 +79,6 @@ pub enum Terrain {
     External(f64),
 }
 
-/// Ground height under the wheel and its rate of change.
 /// One linear piece of a piecewise-linear profile: `q(x) = height + slope*(x - x0)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinearSegment {
@@ -91,6 +90,7 @@ pub struct LinearSegment {
     pub slope: f64,
 }
 
+/// Ground height under the wheel and its rate of change.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GroundSample {
     /// Height, m.
