@@ -67,7 +67,7 @@
 use crate::codec::{ByteReader, ByteWriter};
 use crate::contact::{Contact, ContactForce};
 use crate::dynamics::{
-    self, Coefficients, Environment, EtdCoefficients, Instant, N_INT, NS, Stage, State,
+    self, Coefficients, Environment, EtdCache, EtdCoefficients, Instant, N_INT, NS, Stage, State,
 };
 use crate::error::SimError;
 use crate::flight::{FlightPropagator, N_LIN};
@@ -99,7 +99,9 @@ const CONTACT_SCALE_FRACTION: f64 = 0.2;
 /// are at most `FAST_CONTACT_STEP*h_max`. The hard impacts (|z'| up to 2.7 m/s on the
 /// default road, z up to 7 cm) excite the damper mode at every road node the wheel crosses,
 /// and their fourth-order error is the one that episodes of repeated long flights amplify.
-const FAST_CONTACT_RATE: f64 = 1.5;
+/// 1.5 m/s gave the default road 5.4e-6 over 1000 s but seeds 6 and 7 1.5e-5; 1.1 m/s keeps
+/// seeds 1-8 below 8.6e-6 (better on 13 of seeds 1-16) for 4 % more steps.
+const FAST_CONTACT_RATE: f64 = 1.1;
 
 /// See `FAST_CONTACT_RATE`.
 const FAST_CONTACT_STEP: f64 = 0.5;
@@ -164,29 +166,6 @@ impl SuspensionModes {
         let w = x[1] - x[3];
         [self.mu2 * a1 + self.mu1 * a2, (a1 - a2) - self.lambda * w]
     }
-}
-
-/// Relative difference from the grid step below which a step uses the grid step's ETDRK4
-/// coefficients. Grid intervals differ from `h_max` by the rounding of `t0 + k*h_max`: by
-/// 1e-11 relative at t = 100 s and 1e-10 at 1000 s for a 1 ms grid (so a tolerance of 1e-12
-/// matched grid steps only in the first seconds of a run). Using the grid step's weights for
-/// a step 1e-9 relative longer or shorter shifts its stage times by < 1e-12 s, orders of
-/// magnitude below the step's truncation error.
-const GRID_STEP_MATCH: f64 = 1e-9;
-
-/// ETDRK4 coefficients of the damper mode (rate `lambda` 1/s) for a step of `h` s: those of
-/// the grid step `grid_h` and of its half (the impact rule's step) kept in `cache` (refreshed
-/// when the damping changed), others computed on the spot.
-fn etd_for(cache: &mut [EtdCoefficients; 2], lambda: f64, grid_h: f64, h: f64) -> EtdCoefficients {
-    for (slot, length) in cache.iter_mut().zip([grid_h, FAST_CONTACT_STEP * grid_h]) {
-        if (h - length).abs() <= GRID_STEP_MATCH * length {
-            if slot.lambda != lambda || slot.h != length {
-                *slot = EtdCoefficients::new(lambda, length);
-            }
-            return *slot;
-        }
-    }
-    EtdCoefficients::new(lambda, h)
 }
 
 /// Clearance m below which a wheel in flight counts as possibly touching down within a step
@@ -254,9 +233,9 @@ pub struct Simulation {
     now_full: bool,
     /// The inputs at the start (they define the static equilibrium and the modes).
     initial_inputs: Inputs,
-    /// ETDRK4 coefficients of the full grid step and of its half (derived from the
-    /// parameters, kept in step; see `etd_for`).
-    etd_grid: [EtdCoefficients; 2],
+    /// ETDRK4 coefficients of the damper mode for the grid step, its half and recent partial
+    /// steps (derived from the parameters by `refresh_schemes`).
+    etd: EtdCache,
     /// The modal coordinates of the suspension (derived from the parameters by
     /// `refresh_schemes`).
     modes: SuspensionModes,
@@ -266,6 +245,8 @@ pub struct Simulation {
     /// road under the wheel by up to 1e-5 m over 1000 s of 1e7 internal steps, a drift that
     /// depends on the step size).
     anchor: (f64, f64),
+    /// Internal steps taken (`internal_steps`).
+    steps: u64,
     /// The grid, the time s at the end of the last `advance` and the index of its grid
     /// interval (`TimeGrid::interval_of`), so that the next one need not divide to find it.
     grid_position: (TimeGrid, f64, i64),
@@ -435,10 +416,13 @@ impl Simulation {
             now: Stage::default(),
             now_time: f64::NAN,
             now_full: false,
-            etd_grid: [1.0, FAST_CONTACT_STEP]
-                .map(|f| EtdCoefficients::new(dynamics::damper_rate(&coef), f * params.h_max)),
+            etd: EtdCache::new(
+                dynamics::damper_rate(&coef),
+                [1.0, FAST_CONTACT_STEP].map(|f| f * params.h_max),
+            ),
             anchor: (t0, x_start),
             grid_position: (grid, f64::NAN, 0),
+            steps: 0,
             modes: SuspensionModes::new(&coef, dynamics::damper_rate(&coef)),
             flight: None,
             initial_inputs: inputs,
@@ -468,6 +452,12 @@ impl Simulation {
     /// Current time, s.
     pub fn time(&self) -> f64 {
         self.t
+    }
+
+    /// Internal steps this simulation has taken since it started (a diagnostic of the step
+    /// control; not part of the saved state).
+    pub fn internal_steps(&self) -> u64 {
+        self.steps
     }
 
     /// The state vector (layout in `dynamics`).
@@ -511,9 +501,7 @@ impl Simulation {
     fn refresh_schemes(&mut self) {
         let lambda = dynamics::damper_rate(&self.coef);
         self.modes = SuspensionModes::new(&self.coef, lambda);
-        for (slot, f) in self.etd_grid.iter_mut().zip([1.0, FAST_CONTACT_STEP]) {
-            *slot = EtdCoefficients::new(lambda, f * self.grid.h);
-        }
+        self.etd = EtdCache::new(lambda, [1.0, FAST_CONTACT_STEP].map(|f| f * self.grid.h));
         self.flight = self.flight_propagator();
     }
 
@@ -644,7 +632,7 @@ impl Simulation {
         let h = end - t;
         let hh = 0.5 * h;
         let modes = self.modes;
-        let etd = etd_for(&mut self.etd_grid, modes.lambda, self.grid.h, h);
+        let etd = self.etd.get(h);
         // The step crosses no road node (it may end on one): on the point soil its stages
         // evaluate the segment as a line through the first stage's ground sample.
         if let Contact::Soil { .. } = self.contact {
@@ -729,6 +717,7 @@ impl Simulation {
         let w = dynamics::wheel_state(end, &self.x, &self.inputs);
         self.contact
             .commit(self.coef.r, &w, &self.terrain, &self.grid);
+        self.steps += 1;
         if on_grid {
             self.running_now = self.running.push(self.x[dynamics::I_AW2]);
         }
@@ -845,6 +834,7 @@ impl Simulation {
         let w = dynamics::wheel_state(end, &self.x, &self.inputs);
         self.contact
             .commit(self.coef.r, &w, &self.terrain, &self.grid);
+        self.steps += 1;
         if on_grid {
             self.running_now = self.running.push(self.x[dynamics::I_AW2]);
         }
@@ -1326,50 +1316,6 @@ mod tests {
     }
 
     #[test]
-    fn grid_step_coefficients_are_kept_and_refreshed() {
-        let coef = Coefficients::new(150.0, 15.0, 6260.0, 5753.0, 267.3, 0.41);
-        let mut cache = [EtdCoefficients::new(0.0, 1.0); 2];
-        let a = etd_for(
-            &mut cache,
-            dynamics::damper_rate(&coef),
-            1e-3,
-            1e-3 * (1.0 + 1e-14),
-        );
-        assert_eq!(a, EtdCoefficients::new(dynamics::damper_rate(&coef), 1e-3));
-        assert_eq!(cache[0], a);
-        let half = etd_for(&mut cache, dynamics::damper_rate(&coef), 1e-3, 0.5e-3);
-        assert_eq!(
-            half,
-            EtdCoefficients::new(dynamics::damper_rate(&coef), 0.5e-3)
-        );
-        assert_eq!(cache[1], half);
-        let b = etd_for(&mut cache, dynamics::damper_rate(&coef), 1e-3, 4e-4);
-        assert_eq!(b, EtdCoefficients::new(dynamics::damper_rate(&coef), 4e-4));
-        assert_eq!(
-            cache,
-            [a, half],
-            "partial steps do not replace the grid step's coefficients"
-        );
-        // Grid intervals late in a run, whose length carries the rounding of t.
-        for t in [100.0, 1000.0, 12_345.0] {
-            let k = (t / 1e-3f64).round();
-            let late = (k + 1.0) * 1e-3 - k * 1e-3;
-            assert_ne!(late, 1e-3);
-            let lambda = dynamics::damper_rate(&coef);
-            assert_eq!(etd_for(&mut cache, lambda, 1e-3, late), a, "t = {t}");
-            let half_late = (k * 1e-3 + 0.5e-3) - k * 1e-3;
-            assert_eq!(
-                etd_for(&mut cache, lambda, 1e-3, half_late),
-                half,
-                "t = {t}"
-            );
-        }
-        let stiffer = Coefficients { c: 1000.0, ..coef };
-        let c = etd_for(&mut cache, dynamics::damper_rate(&stiffer), 1e-3, 1e-3);
-        assert_eq!(c.lambda, dynamics::damper_rate(&stiffer));
-    }
-
-    #[test]
     fn set_suspension_refreshes_the_stepping_schemes() {
         let mut sim = Simulation::new(&Params::default()).expect("start");
         sim.set_suspension(8000.0, 3000.0)
@@ -1385,9 +1331,10 @@ mod tests {
         let lambda = dynamics::damper_rate(&fresh.coef);
         assert_eq!(sim.modes.lambda, lambda);
         assert_eq!(sim.modes.mu1, fresh.modes.mu1);
-        assert_eq!(sim.etd_grid, fresh.etd_grid);
-        assert_eq!(sim.etd_grid[0].lambda, lambda);
-        assert_eq!(sim.etd_grid[1].h, 0.5 * sim.grid.h);
+        assert_eq!(sim.etd.fixed, fresh.etd.fixed);
+        assert_eq!(sim.etd.lambda, lambda);
+        assert_eq!(sim.etd.fixed[0].lambda, lambda);
+        assert_eq!(sim.etd.fixed[1].h, 0.5 * sim.grid.h);
     }
 
     #[test]

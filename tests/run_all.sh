@@ -21,6 +21,14 @@ cargo run --release --quiet -p packaging -- build
 step "cargo test (workspace)"
 cargo test --workspace
 
+step "benchmark smoke run (2 s per case: it runs and every case completes; figures unchecked)"
+bench_out="$(cargo run --release --quiet --bin bench -- --duration 2 --reference-duration 2 --repeat 1)"
+printf '%s\n' "$bench_out"
+if grep -q "failed" <<<"$bench_out" || [ "$(grep -cE "^(Soil|SoilHysteretic|Rigid) " <<<"$bench_out")" -ne 6 ]; then
+    echo "benchmark smoke run: a case failed or is missing" >&2
+    exit 1
+fi
+
 step "valgrind memcheck of a full lifecycle through the C ABI"
 bash tests/valgrind.sh
 

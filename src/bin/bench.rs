@@ -1,17 +1,22 @@
 //! Throughput and accuracy benchmark of the physics core (not a test: it prints figures).
 //!
 //! For each contact model and load law: simulated seconds per wall-clock second for the default
-//! scenario (class E, 10 km/h) over a long run, beside the RMS error of the sprung acceleration
-//! a1 (sampled at 1 ms) against a converged reference run of the same scenario with a 16x finer
-//! internal step, relative to the RMS of a1.
+//! scenario (class E, 10 km/h) over a long run (best and median of `--repeat` runs: the
+//! machines here are shared and noisy, the best run is the one least disturbed), the internal
+//! steps per simulated second, the RMS error of the sprung acceleration a1 (sampled at 1 ms)
+//! against a converged reference run of the same scenario with a 16x finer internal step,
+//! relative to the RMS of a1, and the relative error of the ride metric a_w RMS at the end of
+//! the error run. (Where the ride is chaotic, at 12 km/h and faster on class E, trajectories
+//! of any two step sizes part within 100-1000 s and the a1 error measures that divergence;
+//! the metrics still converge.)
 //!
 //! Usage: `cargo run --release --bin bench -- [--duration 1000] [--reference-duration 100]
-//! [--h-max 0.001] [--seed 1] [--only Soil/paper] [--dump FILE]`
+//! [--repeat 3] [--h-max 0.001] [--seed 1] [--speed 10] [--only Soil/paper] [--dump FILE]`
 //!
 //! `--dump FILE` writes the a1 samples (m/s^2, 1 ms apart) of every case's error run, one case
 //! per line in full precision, to compare builds bit for bit.
 
-use lunar_rover::{ContactModel, LoadLaw, Params, Simulation};
+use lunar_rover::{ContactModel, Inputs, LoadLaw, Params, Simulation};
 use std::time::Instant;
 
 fn arg(name: &str, default: f64) -> f64 {
@@ -23,12 +28,29 @@ fn arg(name: &str, default: f64) -> f64 {
         .unwrap_or(default)
 }
 
-/// Runs `duration` s in 1 ms communication steps; returns a1 samples and wall seconds.
-fn run(p: &Params, duration: f64, record: bool) -> Result<(Vec<f64>, f64), String> {
-    let mut sim = Simulation::new(p).map_err(|e| e.to_string())?;
+/// One run of `duration` s in 1 ms communication steps.
+struct Run {
+    /// a1 at every communication point (when recorded), m/s^2.
+    a1: Vec<f64>,
+    /// Wall-clock time of the stepping, s.
+    wall: f64,
+    /// Internal steps taken.
+    steps: u64,
+    /// The ride metric a_w RMS at the end, m/s^2.
+    a_w_rms: f64,
+}
+
+/// Runs `duration` s at `v` m/s in 1 ms communication steps, recording a1 if asked.
+fn run(p: &Params, v: f64, duration: f64, record: bool) -> Result<Run, String> {
+    let inputs = Inputs {
+        v,
+        ..Inputs::default()
+    };
+    let mut sim = Simulation::start(p, inputs, 0.0).map_err(|e| e.to_string())?;
     let n = (duration / 1e-3).round() as usize;
     let mut a1 = Vec::with_capacity(if record { n } else { 0 });
     let a1_index = lunar_rover::outputs::output_index("a1").ok_or("no a1")?;
+    let a_w_rms_index = lunar_rover::outputs::output_index("a_w_rms").ok_or("no a_w_rms")?;
     let start = Instant::now();
     for i in 0..n {
         sim.advance(i as f64 * 1e-3, 1e-3)
@@ -37,7 +59,12 @@ fn run(p: &Params, duration: f64, record: bool) -> Result<(Vec<f64>, f64), Strin
             a1.push(sim.outputs().values[a1_index]);
         }
     }
-    Ok((a1, start.elapsed().as_secs_f64()))
+    Ok(Run {
+        a1,
+        wall: start.elapsed().as_secs_f64(),
+        steps: sim.internal_steps(),
+        a_w_rms: sim.outputs().values[a_w_rms_index],
+    })
 }
 
 fn rms(v: &[f64]) -> f64 {
@@ -49,12 +76,16 @@ fn main() {
     let ref_duration = arg("--reference-duration", 100.0);
     let h_max = arg("--h-max", Params::default().h_max);
     let seed = arg("--seed", f64::from(Params::default().seed)) as i32;
+    let repeat = (arg("--repeat", 3.0) as usize).max(1);
+    let speed_kmh = arg("--speed", Inputs::default().v * 3.6);
+    let v = speed_kmh / 3.6;
     println!(
-        "default scenario (class E, 10 km/h, lunar nominal soil, road seed {seed}), h_max = {h_max} s; throughput over {duration} s, error over {ref_duration} s against h_max/16"
+        "scenario: class E, {speed_kmh} km/h, lunar nominal soil, road seed {seed}, h_max = {h_max} s; throughput over {duration} s, error over {ref_duration} s against h_max/16"
     );
+    println!("sim s / wall s: best and median of {repeat} runs");
     println!(
-        "{:<16} {:<22} {:>14} {:>16}",
-        "contact", "load law", "sim s / wall s", "rms err / rms a1"
+        "{:<16} {:<22} {:>8} {:>8} {:>10} {:>16} {:>12}",
+        "contact", "load law", "best", "median", "steps / s", "rms err / rms a1", "a_w_rms err"
     );
     let cases = [
         (ContactModel::Soil, LoadLaw::Paper),
@@ -93,9 +124,19 @@ fn main() {
             h_max: h_max / 16.0,
             ..p.clone()
         };
-        let result = (|| -> Result<(f64, f64), String> {
-            let (_, wall) = run(&p, duration, false)?;
-            let (a, _) = run(&p, ref_duration, true)?;
+        let result = (|| -> Result<([f64; 3], [f64; 2]), String> {
+            let mut speeds = Vec::with_capacity(repeat);
+            let mut steps = 0;
+            for _ in 0..repeat {
+                let r = run(&p, v, duration, false)?;
+                speeds.push(duration / r.wall);
+                steps = r.steps;
+            }
+            speeds.sort_by(f64::total_cmp);
+            let best = speeds[repeat - 1];
+            let median = speeds[repeat / 2];
+            let run_a = run(&p, v, ref_duration, true)?;
+            let a = run_a.a1;
             if dump.is_some() {
                 dumped.push_str(&label);
                 for v in &a {
@@ -103,9 +144,14 @@ fn main() {
                 }
                 dumped.push('\n');
             }
-            let (r, _) = run(&fine, ref_duration, true)?;
+            let run_r = run(&fine, v, ref_duration, true)?;
+            let r = run_r.a1;
             let err: Vec<f64> = a.iter().zip(&r).map(|(x, y)| x - y).collect();
-            Ok((duration / wall, rms(&err) / rms(&r)))
+            let metric_err = (run_a.a_w_rms / run_r.a_w_rms - 1.0).abs();
+            Ok((
+                [best, median, steps as f64 / duration],
+                [rms(&err) / rms(&r), metric_err],
+            ))
         })();
         let law_name = if cm == ContactModel::Soil {
             law.name()
@@ -113,12 +159,15 @@ fn main() {
             "-"
         };
         match result {
-            Ok((speed, err)) => println!(
-                "{:<16} {:<22} {:>14.0} {:>16.2e}",
+            Ok(([best, median, steps], [err, metric_err])) => println!(
+                "{:<16} {:<22} {:>8.0} {:>8.0} {:>10.0} {:>16.2e} {:>12.2e}",
                 format!("{cm:?}"),
                 law_name,
-                speed,
-                err
+                best,
+                median,
+                steps,
+                err,
+                metric_err
             ),
             Err(e) => println!("{:<16} {:<22} failed: {e}", format!("{cm:?}"), law_name),
         }
