@@ -43,9 +43,12 @@
 //! | scheme | 1 ms | 0.5 ms |
 //! |---|---|---|
 //! | ETD on w only, touchdown graded, X summed per step (before) | 2.05e-4 | 2.83e-5 |
-//! | this scheme | 5.4e-6 | 6.8e-7 |
+//! | this scheme | 5.5e-6 | 6.6e-7 |
 //!
-//! Other road seeds (`--seed`): 5.4e-6 .. 1.5e-5 over seeds 1-8 at 1 ms.
+//! Other road seeds (`--seed`) at 1 ms: 4.9e-6 .. 8.6e-6 over seeds 1-8, up to 1.2e-4 over
+//! seeds 9-16, where single long flights (1.4 s on seed 16) turn the error the car carries into
+//! a large one at the landing; from 12 km/h on the ride is chaotic over 100-1000 s, and only
+//! the metrics (`a_w_rms`) can be compared between step sizes (README, Benchmark).
 //!
 //! Over 1000 s the figure is set by episodes of repeated long flights and hard impacts (on
 //! seed 1 around 212-237 s) in which a perturbation of the centre-of-mass velocity grows by up
