@@ -14,7 +14,7 @@
 //! [`HystereticSoil::commit`] updates `z_u,i = max(z_u,i, z_i)`.
 //!
 //! Nodes are stored in one contiguous window (arrays plus the absolute index of the first
-//! node). Per block of [`BLOCK`] nodes an upper bound of the surface and of the rut floor is
+//! node). Per block of `BLOCK` nodes an upper bound of the surface and of the rut floor is
 //! kept, so `forces` walks outwards from the bottom dead centre, skips the blocks the rim cannot
 //! reach and stops where the rim is above the highest surface: an evaluation visits only the
 //! blocks around the contact patch, processes whole blocks in fixed-width lanes and never
