@@ -585,7 +585,8 @@ pub fn canonical_length(h: f64) -> f64 {
 /// default 10 km/h a 1 cm node takes exactly 3.6 ms: pieces of 0.2 .. 0.8 of a grid step, up
 /// to the rounding of t) and in the shortest graded steps (`h_max/16`); the graded steps of a
 /// contact in between do not recur, and a miss costs the hash.
-#[derive(Clone, Copy, Debug, PartialEq)]
+// No PartialEq: empty slots hold NaN lengths.
+#[derive(Clone, Copy, Debug)]
 pub struct EtdCache {
     /// Mode rate the coefficients are for, 1/s.
     pub lambda: f64,

@@ -714,17 +714,25 @@ impl Simulation {
             )));
         }
         let first = s1.instant;
-        self.record_peaks(&first);
         self.x = x1;
         self.t = end;
-        let w = dynamics::wheel_state(end, &self.x, &self.inputs);
+        self.accept_step(&first, on_grid);
+        Ok(())
+    }
+
+    /// Bookkeeping of an accepted step that ended at the current time and state: the peaks
+    /// of its first instant `first`, the soil memory, the step count and, at a grid point
+    /// (`on_grid`), the running RMS.
+    #[inline(always)]
+    fn accept_step(&mut self, first: &Instant, on_grid: bool) {
+        self.record_peaks(first);
+        let w = dynamics::wheel_state(self.t, &self.x, &self.inputs);
         self.contact
             .commit(self.coef.r, &w, &self.terrain, &self.grid);
         self.steps += 1;
         if on_grid {
             self.running_now = self.running.push(self.x[dynamics::I_AW2]);
         }
-        Ok(())
     }
 
     /// A whole grid step from the current state (first stage in `now`) to `end` by the exact
@@ -833,14 +841,7 @@ impl Simulation {
         self.x[dynamics::WK..dynamics::I_AW2].copy_from_slice(&x1[4..]);
         self.x[dynamics::I_AW2..].copy_from_slice(&integrals);
         self.t = end;
-        self.record_peaks(&now);
-        let w = dynamics::wheel_state(end, &self.x, &self.inputs);
-        self.contact
-            .commit(self.coef.r, &w, &self.terrain, &self.grid);
-        self.steps += 1;
-        if on_grid {
-            self.running_now = self.running.push(self.x[dynamics::I_AW2]);
-        }
+        self.accept_step(&now, on_grid);
         true
     }
 
