@@ -2,6 +2,7 @@
 //! its corners against the quarter car where the body decouples them.
 
 use super::*;
+use crate::params::ContactModel;
 use crate::simulation::Simulation;
 
 fn derivatives_at_start(r: &mut Rover) -> RoverState {
@@ -20,22 +21,29 @@ fn the_start_is_a_static_equilibrium_on_four_different_roads() {
         };
         let mut r = Rover::start(RoverParams::decoupled(p, Tracks::Independent)).expect("start");
         let dx = derivatives_at_start(&mut r);
-        // Every acceleration zero to rounding (forces of ~300 N, masses of 15..600 kg). The
-        // rigid contact's damper sees the road's rate under the moving wheel (slope times
-        // speed), as the quarter car's start does: its wheels start with that force, the body
-        // at rest.
-        let wheels: &[usize] = if contact == ContactModel::Soil {
-            &[7, 9, 11, 13]
-        } else {
-            &[]
-        };
-        for &j in [1, 3, 5].iter().chain(wheels) {
-            let a = dx[j];
-            assert!(a.abs() < 1e-9, "{contact:?}: acceleration {j} = {a:e}");
+        // The body at rest, every suspension force zero (each corner is set up at its own
+        // static equilibrium). The rigid contact's damper sees the road's rate under the
+        // moving wheel (slope times speed), as the quarter car's start does: its wheels start
+        // with that force, the body at rest.
+        for j in [1, 3, 5] {
+            assert_eq!(dx[j], 0.0, "{contact:?}: body acceleration {j}");
         }
-        // The four roads differ, so the body is pitched, rolled and warped.
+        if contact == ContactModel::Soil {
+            for j in [7, 9, 11, 13] {
+                let a = dx[j];
+                assert!(
+                    a.abs() < 1e-9,
+                    "{contact:?}: wheel acceleration {j} = {a:e}"
+                );
+            }
+        }
+        // The four roads differ, and so do the wheels' static heights.
         let x = r.state();
-        assert!(x[2] != 0.0 && x[4] != 0.0, "{contact:?}: {x:?}");
+        assert!(
+            x[WHEELS] != x[WHEELS + 2] && x[WHEELS] != x[WHEELS + 4],
+            "{x:?}"
+        );
+        assert_eq!(&x[..WHEELS], &[0.0; 6]);
     }
 }
 
@@ -67,13 +75,14 @@ fn each_corner_is_its_quarter_car_when_the_body_decouples_them() {
     let quarter = |x0: f64| {
         Simulation::new(&Params {
             x_start: x0,
+            m1: rover.body.mass / 4.0,
             h_max: 1e-4,
             ..p.clone()
         })
         .expect("quarter car")
     };
     let mut front = quarter(10.0);
-    let mut rear = quarter(10.0 - rover.wheelbase);
+    let mut rear = quarter(10.0 - rover.body.wheelbase);
     let (mut worst_front, mut worst_rear, mut range) = (0.0f64, 0.0f64, 0.0f64);
     for k in 0..3000 {
         for _ in 0..10 {
@@ -83,13 +92,13 @@ fn each_corner_is_its_quarter_car_when_the_body_decouples_them() {
         front.advance(t - 1e-3, 1e-3).expect("front");
         rear.advance(t - 1e-3, 1e-3).expect("rear");
         let x = *r.state();
-        let (za_front, _) = r.attachment(0, &x);
-        let (za_rear, _) = r.attachment(2, &x);
+        let za_front = r.attachment(0, &x).0 + r.corners()[0].static_height();
+        let za_rear = r.attachment(2, &x).0 + r.corners()[2].static_height();
         worst_front = worst_front.max((za_front - front.state()[0]).abs());
         worst_rear = worst_rear.max((za_rear - rear.state()[0]).abs());
         worst_front = worst_front.max((x[WHEELS] - front.state()[2]).abs());
         worst_rear = worst_rear.max((x[WHEELS + 4] - rear.state()[2]).abs());
-        range = range.max((za_front - x[0]).abs());
+        range = range.max((r.attachment(0, &x).0 - x[0]).abs());
     }
     eprintln!(
         "rover corners vs quarter cars over 3 s: front {worst_front:.2e} m, rear {worst_rear:.2e} m (pitch lever up to {range:.3} m)"
@@ -112,7 +121,7 @@ fn unsupported_configurations_are_refused() {
     };
     assert!(Rover::start(RoverParams::decoupled(hyst, Tracks::Identical)).is_err());
     let mut bad = RoverParams::decoupled(Params::default(), Tracks::Identical);
-    bad.roll_inertia = 0.0;
+    bad.body.roll_inertia = 0.0;
     let e = Rover::start(bad).unwrap_err().to_string();
-    assert!(e.contains("roll_inertia"), "{e}");
+    assert!(e.contains("I_roll = 0"), "{e}");
 }

@@ -1,0 +1,218 @@
+//! One corner of the rover: a wheel on its suspension and its contact with the terrain, the
+//! quarter car's wheel with the body replaced by the suspension's attachment point on the
+//! chassis. Shared by the monolithic rover ([`super::Rover`]) and the corner FMU: both call
+//! [`Corner::wheel`] for every evaluation, so the two differ only in how the attachment point
+//! moves (integrated with the body, or given by the chassis as an input).
+//!
+//! The suspension works as in the quarter car (MODEL.md section 1). Its force on the wheel,
+//! up, is `k*(y2s + z_a - y2) + c*(v_a - v2)`, with `z_a`, `v_a` the attachment point's
+//! height and velocity as deviations from static and `y2s` the wheel's static height: the
+//! static preload that carries the corner's share of the body, `m1*g`, is built into the
+//! wheel's equation `m2*y2'' = F - (m1 + m2)*g + Fz`. So the force on the chassis, `-F`, is a
+//! deviation from its static value, and zero at rest. Each corner is set up at its own static
+//! equilibrium (the suspension's length is that of the ground it starts on), so a body at zero
+//! heave, pitch and roll rests on four corners at rest whatever the four road heights.
+//!
+//! Roads: the wheel is at `X + x_offset` on its track, with `X` the distance of the vehicle's
+//! reference point (the front axle) and `x_offset` the wheel's position from it (minus the
+//! wheelbase for a rear wheel, which so crosses the front wheel's road a wheelbase later).
+//! The right track is the same spectrum from the seed `seed + RIGHT_SEED_OFFSET`.
+
+use crate::contact::{Contact, ContactForce, WheelState};
+use crate::error::SimError;
+use crate::params::{ContactModel, Params, RoadMethod};
+use crate::terrain::{Terrain, TimeGrid};
+
+/// Seed offset of the right track: its road is the left track's spectrum from another seed
+/// (independent tracks).
+pub const RIGHT_SEED_OFFSET: i32 = 1_000_003;
+
+/// The track a wheel rolls on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Track {
+    /// The left track: the road of `seed`.
+    Left,
+    /// The right track: the road of `seed + RIGHT_SEED_OFFSET`.
+    Right,
+}
+
+impl Track {
+    /// The road seed of this track for the vehicle's `seed`.
+    pub fn seed(self, seed: i32) -> i32 {
+        match self {
+            Track::Left => seed,
+            Track::Right => seed.wrapping_add(RIGHT_SEED_OFFSET),
+        }
+    }
+}
+
+/// What one evaluation of the wheel gives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WheelEvaluation {
+    /// The wheel's vertical acceleration, m/s^2.
+    pub acceleration: f64,
+    /// The suspension force on the wheel (minus that on the chassis), deviation from static,
+    /// N.
+    pub suspension: f64,
+    /// The contact.
+    pub contact: ContactForce,
+}
+
+/// A corner's wheel, suspension and terrain.
+#[derive(Clone, Debug)]
+pub struct Corner {
+    params: Params,
+    x_offset: f64,
+    contact: Contact,
+    terrain: Terrain,
+    grid: TimeGrid,
+    /// The wheel's static height, m.
+    static_height: f64,
+}
+
+impl Corner {
+    /// The corner of `params` (the quarter car's; `m1` is the corner's static share of the
+    /// sprung mass, `x_start` the vehicle's start position) at `x_offset` m from the
+    /// vehicle's reference point on `track`, set up at its static equilibrium. The hysteretic
+    /// soil and the roads in time are refused: the first keeps a node memory per wheel that
+    /// the rover's corners would not share, the second draws white noise per time step.
+    pub fn new(params: &Params, x_offset: f64, track: Track) -> Result<Corner, SimError> {
+        params.validate()?;
+        if params.contact_model == ContactModel::SoilHysteretic
+            || matches!(
+                params.road_method,
+                RoadMethod::TimeFilter | RoadMethod::External
+            )
+        {
+            return Err(SimError::Unsupported(
+                "a rover corner provides the rigid and soil contacts on the ar1 and harmonic roads"
+                    .into(),
+            ));
+        }
+        if !x_offset.is_finite() {
+            return Err(SimError::Step(format!(
+                "x_offset = {x_offset} (allowed: finite)"
+            )));
+        }
+        let params = Params {
+            seed: track.seed(params.seed),
+            ..params.clone()
+        };
+        let rigid = params.contact_model == ContactModel::Rigid;
+        let mut corner = Corner {
+            contact: Contact::new(&params),
+            terrain: Terrain::new(&params, 0.0, rigid),
+            grid: TimeGrid {
+                t0: 0.0,
+                h: params.h_max,
+            },
+            x_offset,
+            static_height: 0.0,
+            params,
+        };
+        corner.static_height = corner.settle()?;
+        Ok(corner)
+    }
+
+    /// The wheel's static height at the start: the ground under it plus the radius less the
+    /// sinkage under the corner's weight `(m1 + m2)*g`, m.
+    fn settle(&mut self) -> Result<f64, SimError> {
+        let p = &self.params;
+        let load = self.static_load();
+        let x = self.wheel_position(p.x_start);
+        let (height, z0) = match &self.contact {
+            Contact::Rigid { kt, .. } => {
+                let g = self.terrain.rigid_surface(x, 0.0, 0.0, &self.grid);
+                (g.height, load / kt)
+            }
+            Contact::Soil { wheel, .. } => {
+                let g = self.terrain.ground(x, 0.0, 0.0, &self.grid);
+                let z0 = wheel
+                    .static_sinkage(load, 0.0)
+                    .map_err(SimError::Equilibrium)?;
+                (g.height, z0)
+            }
+            Contact::Hysteretic { .. } => {
+                return Err(SimError::Unsupported(
+                    "the hysteretic soil (refused in Corner::new)".into(),
+                ));
+            }
+        };
+        Ok(height + p.r - z0)
+    }
+
+    /// The quarter car's parameters of this corner (with its track's seed).
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The wheel's position from the vehicle's reference point, m.
+    pub fn x_offset(&self) -> f64 {
+        self.x_offset
+    }
+
+    /// The wheel's static height, m.
+    pub fn static_height(&self) -> f64 {
+        self.static_height
+    }
+
+    /// The wheel's static contact load `(m1 + m2)*g`, N.
+    pub fn static_load(&self) -> f64 {
+        (self.params.m1 + self.params.m2) * self.params.g
+    }
+
+    /// The wheel's distance along its track when the vehicle's reference point is at `x`, m.
+    pub fn wheel_position(&self, x: f64) -> f64 {
+        x + self.x_offset
+    }
+
+    /// The suspension force on the wheel (up, deviation from static) for the attachment
+    /// point at (`z_a` m, `v_a` m/s) from static and the wheel at (`y2` m, `v2` m/s), N.
+    pub fn suspension(&self, z_a: f64, v_a: f64, y2: f64, v2: f64) -> f64 {
+        let p = &self.params;
+        p.k * (self.static_height + z_a - y2) + p.c * (v_a - v2)
+    }
+
+    /// Suspension deflection from static (attachment point minus wheel, positive when the
+    /// spring is compressed beyond static), m.
+    pub fn deflection(&self, z_a: f64, y2: f64) -> f64 {
+        self.static_height + z_a - y2
+    }
+
+    /// The wheel's acceleration, the suspension force and the contact at time `t` s, with
+    /// the attachment point at (`z_a`, `v_a`), the wheel at (`y2`, `v2`), the vehicle's
+    /// reference point at `x` m, forward speed `v` m/s and slip `s`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn wheel(
+        &mut self,
+        t: f64,
+        (z_a, v_a): (f64, f64),
+        (y2, v2): (f64, f64),
+        x: f64,
+        v: f64,
+        s: f64,
+    ) -> WheelEvaluation {
+        let suspension = self.suspension(z_a, v_a, y2, v2);
+        let w = WheelState {
+            x: self.wheel_position(x),
+            y2,
+            v2,
+            v,
+            s,
+            t,
+        };
+        let p = &self.params;
+        let contact = self.contact.force(p.r, &w, &mut self.terrain, &self.grid);
+        WheelEvaluation {
+            acceleration: (suspension - self.static_load() + contact.fz) / p.m2,
+            suspension,
+            contact,
+        }
+    }
+
+    /// The road height under the wheel at the vehicle position `x`, m.
+    pub fn road_height(&mut self, x: f64) -> f64 {
+        let xw = self.wheel_position(x);
+        self.terrain.ground(xw, 0.0, 0.0, &self.grid).height
+    }
+}

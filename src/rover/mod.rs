@@ -1,0 +1,252 @@
+//! The whole rover in one piece (issue 13, item 4, the monolithic reference): a rigid body in
+//! heave, pitch and roll ([`body::Body`]) on four corners ([`corner::Corner`]), each a wheel
+//! with its suspension and its contact with the terrain with the quarter car's physics
+//! (`crate::contact`, `crate::terrain`), integrated by the classical RK4 at a fixed step. It is
+//! the reference the system co-simulation of a chassis FMU and four corner FMUs is measured
+//! against: the FMUs integrate the same [`body`] and [`corner`] equations, so the two differ
+//! by the coupling (the inputs held over each communication step) alone.
+//!
+//! Axes and signs are those of [`body`] (ISO 8855: pitch positive nose down, roll positive
+//! left side up); the body's state is a deviation from static equilibrium, and each corner is
+//! set up at its own static equilibrium ([`corner`]).
+//!
+//! Roads: the front wheels are at X (the distance travelled by the front axle), the rear ones
+//! at X - wheelbase, so a rear wheel rolls over the road the front one crossed, a wheelbase
+//! later. Left and right tracks are identical (one road) or independent (the right track from
+//! another seed of the same spectrum, [`corner::Track`]). The hysteretic soil and the
+//! time-domain roads are not provided (the node memory of one wheel, a white noise per grid
+//! step).
+
+pub mod body;
+pub mod corner;
+
+use crate::error::SimError;
+use crate::params::Params;
+use body::{Body, BodyState};
+use corner::{Corner, Track};
+
+pub use body::CORNERS;
+
+/// Left and right tracks of the road.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tracks {
+    /// Both tracks are the same road.
+    Identical,
+    /// The right track is the same spectrum from another seed ([`corner::RIGHT_SEED_OFFSET`]).
+    Independent,
+}
+
+/// The rover's parameters.
+#[derive(Clone, Debug)]
+pub struct RoverParams {
+    /// The corners' wheel, suspension, soil and road (its `m1` is replaced by a quarter of the
+    /// body's mass, its `x_start` is the front axle's start position).
+    pub corner: Params,
+    /// The body.
+    pub body: Body,
+    /// Left and right tracks.
+    pub tracks: Tracks,
+    /// Forward speed, m/s.
+    pub speed: f64,
+    /// Wheel slip.
+    pub slip: f64,
+}
+
+impl RoverParams {
+    /// The rover whose every corner is the quarter car of `corner` on the decoupled body of
+    /// [`Body::decoupled`] with four times its m1: each corner moves as its quarter car when
+    /// the left and right roads are the same.
+    pub fn decoupled(corner: Params, tracks: Tracks) -> RoverParams {
+        RoverParams {
+            body: Body::decoupled(4.0 * corner.m1),
+            corner,
+            tracks,
+            speed: crate::params::Inputs::default().v,
+            slip: 0.0,
+        }
+    }
+
+    /// The quarter car's parameters of corner `i` (its share of the body as m1).
+    pub fn corner_params(&self) -> Params {
+        Params {
+            m1: self.body.mass / 4.0,
+            ..self.corner.clone()
+        }
+    }
+
+    /// Position of corner `i`'s wheel from the front axle, m, and its track.
+    pub fn corner_placement(&self, i: usize) -> (f64, Track) {
+        let x_offset = if i < 2 { 0.0 } else { -self.body.wheelbase };
+        let track = match (self.tracks, i % 2) {
+            (Tracks::Independent, 1) => Track::Right,
+            _ => Track::Left,
+        };
+        (x_offset, track)
+    }
+}
+
+/// Index of the first wheel state (y2, v2 per corner).
+pub const WHEELS: usize = 6;
+/// Index of X, the distance travelled by the front axle, m.
+pub const X: usize = WHEELS + 8;
+/// Length of the state vector.
+pub const N: usize = X + 1;
+
+/// The state vector: `[z, vz, theta, omega_theta, phi, omega_phi, (y2_i, v2_i) x 4, X]`, the
+/// body's part as [`BodyState`].
+pub type RoverState = [f64; N];
+
+/// The instant quantities of one evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RoverInstant {
+    /// Contact force of each corner, N.
+    pub fz: [f64; 4],
+    /// Suspension force of each corner on its wheel (minus that on the body), deviation from
+    /// static, N.
+    pub suspension: [f64; 4],
+    /// Body heave, pitch and roll accelerations, m/s^2, rad/s^2, rad/s^2.
+    pub body_acceleration: [f64; 3],
+}
+
+/// A run of the whole rover.
+#[derive(Clone, Debug)]
+pub struct Rover {
+    params: RoverParams,
+    corners: [Corner; 4],
+    /// Current time, s.
+    t: f64,
+    /// Current state.
+    x: RoverState,
+}
+
+/// The body's part of a rover state.
+pub fn body_state(x: &RoverState) -> BodyState {
+    let mut s = [0.0; 6];
+    s.copy_from_slice(&x[..WHEELS]);
+    s
+}
+
+impl Rover {
+    /// The rover at static equilibrium at t = 0 with the front axle at `corner.x_start`.
+    pub fn start(params: RoverParams) -> Result<Rover, SimError> {
+        params
+            .body
+            .validate()
+            .map_err(|e| SimError::Step(e.to_string()))?;
+        if !(params.speed.is_finite() && params.speed >= 0.0 && params.slip.abs() <= 1.0) {
+            return Err(SimError::Step(format!(
+                "speed = {} m/s, slip = {} (allowed: speed >= 0, |slip| <= 1)",
+                params.speed, params.slip
+            )));
+        }
+        let p = params.corner_params();
+        let corner = |i: usize| {
+            let (x_offset, track) = params.corner_placement(i);
+            Corner::new(&p, x_offset, track)
+        };
+        let corners = [corner(0)?, corner(1)?, corner(2)?, corner(3)?];
+        let mut x = [0.0; N];
+        for (i, c) in corners.iter().enumerate() {
+            x[WHEELS + 2 * i] = c.static_height();
+        }
+        x[X] = p.x_start;
+        Ok(Rover {
+            params,
+            corners,
+            t: 0.0,
+            x,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &RoverParams {
+        &self.params
+    }
+
+    /// The corners.
+    pub fn corners(&self) -> &[Corner; 4] {
+        &self.corners
+    }
+
+    /// Current time, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &RoverState {
+        &self.x
+    }
+
+    /// Height and vertical velocity of corner `i`'s attachment point in state `x`, deviations
+    /// from static, m, m/s.
+    pub fn attachment(&self, i: usize, x: &RoverState) -> (f64, f64) {
+        Body::point(self.params.body.corner_positions()[i], &body_state(x))
+    }
+
+    /// The right-hand side at time `t` and state `x`: writes dx/dt, returns the instant.
+    pub fn derivatives(&mut self, t: f64, x: &RoverState, dx: &mut RoverState) -> RoverInstant {
+        let body = self.params.body;
+        let s = body_state(x);
+        let attachments = body.attachments(&s);
+        let mut out = RoverInstant::default();
+        let mut forces = [0.0; 4];
+        for (i, corner) in self.corners.iter_mut().enumerate() {
+            let (y2, v2) = (x[WHEELS + 2 * i], x[WHEELS + 2 * i + 1]);
+            let e = corner.wheel(
+                t,
+                attachments[i],
+                (y2, v2),
+                x[X],
+                self.params.speed,
+                self.params.slip,
+            );
+            out.fz[i] = e.contact.fz;
+            out.suspension[i] = e.suspension;
+            forces[i] = -e.suspension;
+            dx[WHEELS + 2 * i] = v2;
+            dx[WHEELS + 2 * i + 1] = e.acceleration;
+        }
+        out.body_acceleration = body.accelerations(&forces, 0.0);
+        dx[..WHEELS].copy_from_slice(&Body::derivative(&s, &out.body_acceleration));
+        dx[X] = self.params.speed;
+        out
+    }
+
+    /// One classical RK4 step of `h` s.
+    pub fn step(&mut self, h: f64) {
+        let (t, x) = (self.t, self.x);
+        let add = |x: &RoverState, k: &RoverState, f: f64| {
+            let mut y = *x;
+            for j in 0..N {
+                y[j] += f * k[j];
+            }
+            y
+        };
+        let mut k1 = [0.0; N];
+        let mut k2 = [0.0; N];
+        let mut k3 = [0.0; N];
+        let mut k4 = [0.0; N];
+        self.derivatives(t, &x, &mut k1);
+        self.derivatives(t + 0.5 * h, &add(&x, &k1, 0.5 * h), &mut k2);
+        self.derivatives(t + 0.5 * h, &add(&x, &k2, 0.5 * h), &mut k3);
+        self.derivatives(t + h, &add(&x, &k3, h), &mut k4);
+        for j in 0..N {
+            self.x[j] = x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+        self.t = t + h;
+    }
+
+    /// Vertical acceleration of the body at (x, y) m from the centre of gravity (a crew seat)
+    /// at the current state, m/s^2.
+    pub fn seat_acceleration(&mut self, at: (f64, f64)) -> f64 {
+        let x = self.x;
+        let mut dx = [0.0; N];
+        let i = self.derivatives(self.t, &x, &mut dx);
+        Body::point_acceleration(at, &i.body_acceleration)
+    }
+}
+
+#[cfg(test)]
+#[path = "tests.rs"]
+mod tests;
