@@ -10,6 +10,8 @@
 //! - [`codegen`]: the Rust bindings of a table (parameter, input, output and calculated-
 //!   parameter structs with their defaults, declared-range checks and FMI accessors, the
 //!   enumerations and the value references), written by a model crate's `build.rs`.
+//! - [`system`]: a system of FMUs (components, parameter values, connections) checked against
+//!   their model descriptions and written as an SSP 1.0 `SystemStructure.ssd`.
 //! - [`guid`], [`date`]: the deterministic GUID and the generation date.
 
 pub mod codegen;
@@ -18,4 +20,5 @@ pub mod describe;
 pub mod guid;
 pub mod models;
 pub mod schema;
+pub mod system;
 pub mod table;

@@ -35,6 +35,16 @@ impl DocModel<'static> {
         }
     }
 
+    /// The rover corner's page.
+    pub fn rover_corner() -> DocModel<'static> {
+        DocModel {
+            table: &md::rover_corner::TABLE,
+            guid: md::rover_corner::GUID,
+            about: CORNER_TEXT,
+            closing: CORNER_USAGE,
+        }
+    }
+
     /// The road profile's page.
     pub fn road_profile() -> DocModel<'static> {
         DocModel {
@@ -303,6 +313,32 @@ wheelbase at the rear) and the same seed: every wheel then rolls over the same r
 <pre>from fmpy import simulate_fmu
 res = simulate_fmu("RoadProfile.fmu", start_values={"road_class": 5, "seed": 7},
                    output=["X", "q", "q_rate"])</pre>
+"#;
+
+const CORNER_TEXT: &str = r#"<h2>The model</h2>
+<p>One corner of a lunar rover as a part of a system of FMUs: the wheel of
+<code>LunarRoverQuarterCar</code> (mass m2, radius r, width b) on its suspension (k, c) and its
+contact with the ground (rigid, or the point contact on deformable soil with the paper's, Bekker's or
+Wong-Reece's load law), with the sprung mass replaced by the chassis. Force/displacement coupling:
+the inputs <code>z_a</code> and <code>v_a</code> are the height and velocity of the suspension's
+attachment point on the chassis, deviations from static, held over each communication step; the
+output <code>F</code> is the suspension's force on the chassis, up, a deviation from its static value
+<code>F_static</code> = m1&middot;g, with m1 the corner's share of the sprung mass. So all coupling
+variables are zero at rest, and a master that starts them at zero starts at the exact static
+equilibrium. The wheel is integrated by the classical RK4 at steps of at most <code>h_max</code>.</p>
+<p><b>Where the wheel is.</b> At <code>X0</code> + <code>x_offset</code> + the distance travelled
+at the input speed <code>v</code>: X0 is the vehicle's start (its front axle), x_offset the wheel's
+position from it (minus the wheelbase for a rear wheel, which so rolls over the front wheel's road a
+wheelbase later). <code>track</code> = 0 rolls on the road of <code>seed</code>, 1 on the road of
+seed + 1000003: the same ISO 8608 spectrum, independent of the left track (see the README on the
+choice). The hysteretic soil is refused: its node memory belongs to one wheel's path.</p>
+"#;
+
+const CORNER_USAGE: &str = r#"<h2>Coupling it</h2>
+<p>Four corners and one <code>LunarRoverChassis</code> make the rover: connect the chassis'
+<code>z_FL</code>, <code>v_FL</code> to the front-left corner's <code>z_a</code>, <code>v_a</code>,
+and the corner's <code>F</code> to the chassis' <code>F_FL</code>, likewise for FR, RL, RR. Packaging
+writes the whole system as <code>LunarRover.ssp</code>, with every corner's parameters.</p>
 "#;
 
 fn variables_table(o: &mut String, table: &ModelTable) {

@@ -8,6 +8,8 @@
 //! cargo run -p packaging -- build --host-glibc # against the host's glibc (not portable)
 //! ```
 
+mod component_fmu;
+mod corner_fmu;
 mod crosscheck;
 mod doc;
 mod elf;
@@ -166,6 +168,8 @@ struct Built {
     fmu: PathBuf,
     /// The road profile.
     road_fmu: PathBuf,
+    /// The rover corner.
+    corner_fmu: PathBuf,
 }
 
 /// `build` from the command line: the build kind from `--host-glibc` and the environment.
@@ -423,8 +427,13 @@ fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
         &max_glibc,
     )?;
     println!("cross-check files: {}", tree.display());
-    let road_fmu = road_fmu::build(paths, kind)?;
-    Ok(Built { fmu, road_fmu })
+    let road_fmu = component_fmu::build(paths, kind, &road_fmu::component())?;
+    let corner_fmu = component_fmu::build(paths, kind, &corner_fmu::component())?;
+    Ok(Built {
+        fmu,
+        road_fmu,
+        corner_fmu,
+    })
 }
 
 /// Removes a directory tree when dropped.
@@ -547,6 +556,7 @@ fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     }
     println!("fmu: {}", built.fmu.display());
     println!("fmu: {}", built.road_fmu.display());
+    println!("fmu: {}", built.corner_fmu.display());
     println!("csv: {}", csv_path.display());
     println!("svg: {}", svg_path.display());
     Ok(())

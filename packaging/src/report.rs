@@ -114,22 +114,31 @@ pub fn doc_figure(traj: &Trajectory, title: &str) -> Result<Figure, String> {
     })
 }
 
-/// The road profile's documentation figure: q in mm (top) and q_rate in m/s (bottom) over time.
-pub fn road_figure(traj: &Trajectory, title: &str) -> Result<Figure, String> {
+/// A figure of `panels` (y label and lines: channel, legend, scale) over time.
+pub fn panels_figure(
+    traj: &Trajectory,
+    title: &str,
+    panels: &[crate::component_fmu::PanelSpec],
+) -> Result<Figure, String> {
+    let panels = panels
+        .iter()
+        .map(|(y_label, lines)| {
+            let series = lines
+                .iter()
+                .enumerate()
+                .map(|(j, (name, label, scale))| series(traj, name, label, *scale, j))
+                .collect::<Result<Vec<_>, String>>()?;
+            Ok(Panel {
+                y_label: y_label.to_string(),
+                series,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
     Ok(Figure {
         title: title.to_string(),
         x_label: "time, s".into(),
         x: traj.time.clone(),
-        panels: vec![
-            Panel {
-                y_label: "road height, mm".into(),
-                series: vec![series(traj, "q", "q at the wheel", 1e3, 2)?],
-            },
-            Panel {
-                y_label: "rate, m/s".into(),
-                series: vec![series(traj, "q_rate", "q_rate = dq/dX v", 1.0, 0)?],
-            },
-        ],
+        panels,
     })
 }
 

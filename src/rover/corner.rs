@@ -68,6 +68,8 @@ pub struct Corner {
     grid: TimeGrid,
     /// The wheel's static height, m.
     static_height: f64,
+    /// The static sinkage (the rigid contact's static penetration), m.
+    static_sinkage: f64,
 }
 
 impl Corner {
@@ -108,15 +110,16 @@ impl Corner {
             },
             x_offset,
             static_height: 0.0,
+            static_sinkage: 0.0,
             params,
         };
-        corner.static_height = corner.settle()?;
+        (corner.static_height, corner.static_sinkage) = corner.settle()?;
         Ok(corner)
     }
 
-    /// The wheel's static height at the start: the ground under it plus the radius less the
-    /// sinkage under the corner's weight `(m1 + m2)*g`, m.
-    fn settle(&mut self) -> Result<f64, SimError> {
+    /// The wheel's static height at the start, the ground under it plus the radius less the
+    /// sinkage under the corner's weight `(m1 + m2)*g`, and that sinkage, m.
+    fn settle(&mut self) -> Result<(f64, f64), SimError> {
         let p = &self.params;
         let load = self.static_load();
         let x = self.wheel_position(p.x_start);
@@ -138,7 +141,7 @@ impl Corner {
                 ));
             }
         };
-        Ok(height + p.r - z0)
+        Ok((height + p.r - z0, z0))
     }
 
     /// The quarter car's parameters of this corner (with its track's seed).
@@ -154,6 +157,12 @@ impl Corner {
     /// The wheel's static height, m.
     pub fn static_height(&self) -> f64 {
         self.static_height
+    }
+
+    /// The static sinkage under the corner's weight (the rigid contact's static penetration),
+    /// m.
+    pub fn static_sinkage(&self) -> f64 {
+        self.static_sinkage
     }
 
     /// The wheel's static contact load `(m1 + m2)*g`, N.
@@ -173,8 +182,8 @@ impl Corner {
         p.k * (self.static_height + z_a - y2) + p.c * (v_a - v2)
     }
 
-    /// Suspension deflection from static (attachment point minus wheel, positive when the
-    /// spring is compressed beyond static), m.
+    /// Suspension deflection from static (attachment point minus wheel: positive when the
+    /// suspension is extended beyond static), m.
     pub fn deflection(&self, z_a: f64, y2: f64) -> f64 {
         self.static_height + z_a - y2
     }

@@ -19,6 +19,9 @@
 
 pub mod body;
 pub mod corner;
+pub mod corner_model;
+pub mod corner_run;
+pub mod system;
 
 use crate::error::SimError;
 use crate::params::Params;
@@ -250,3 +253,7 @@ impl Rover {
 #[cfg(test)]
 #[path = "tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "corner_tests.rs"]
+mod corner_tests;

@@ -2,4 +2,6 @@
 
 pub mod quarter_car;
 pub mod road_profile;
+pub mod rover_corner;
 pub mod shared;
+pub mod wheel;

@@ -7,6 +7,8 @@
 //! - [`FmuLibrary::load`] opens the library with `libloading` and resolves every FMI 2.0 common
 //!   and Co-Simulation function into [`Fmi2Functions`] (mandatory: the error names every missing
 //!   symbol), and the Model Exchange functions where the binary has them (`Option` fields).
+//! - [`master`] runs a system of FMUs (`model_description::system`) with the fixed-step
+//!   Jacobi master of ecos and fmpy.
 //! - [`Instance`] owns one FMU instance, its callbacks and its [`LogSink`], and wraps each
 //!   function in a safe method returning [`Status`] (functions without results) or
 //!   `Result<T, Status>` (functions with results: `Ok` for `fmi2OK` and `fmi2Warning`,
@@ -36,6 +38,7 @@ pub use fmi2;
 mod instance;
 mod library;
 mod logger;
+pub mod master;
 mod status;
 
 pub use instance::{EventInfo, FmuState, Instance, InstantiateError, StepCompletion};

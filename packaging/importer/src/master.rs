@@ -1,0 +1,189 @@
+//! The fixed-step master of a [`System`]: the Jacobi algorithm of ecos'
+//! `fixed_step_algorithm` and fmpy's `simulate_ssp`. Every instance steps from t to t + h with
+//! the inputs it was given at t (zero-order hold), then every connection transfers. In
+//! initialisation mode it propagates the outputs to the inputs once per component, as ecos
+//! does, so the initial values reach every input.
+
+use crate::{FmuLibrary, Instance};
+use model_description::schema::FmiModelDescription;
+use model_description::system::{ParamValue, System};
+
+/// An FMU the master can instantiate: its library, GUID and model description.
+pub struct LoadedFmu<'a> {
+    /// modelIdentifier.
+    pub identifier: &'static str,
+    /// The loaded shared library.
+    pub library: &'a FmuLibrary,
+    /// Its model description.
+    pub description: &'a FmiModelDescription,
+    /// `file://` URI of its resources directory.
+    pub resources: String,
+}
+
+/// A resolved connection: (source instance, source VR, destination instance, destination VR).
+type Link = (usize, u32, usize, u32);
+
+/// The fixed-step Jacobi master over a [`System`].
+pub struct Master<'a> {
+    names: Vec<String>,
+    descriptions: Vec<&'a FmiModelDescription>,
+    instances: Vec<Instance<'a>>,
+    links: Vec<Link>,
+    /// Current time, s.
+    t: f64,
+}
+
+/// The status check of one call, with the instance's last log lines on failure.
+fn checked(inst: &Instance<'_>, name: &str, what: &str, st: crate::Status) -> Result<(), String> {
+    st.check().map_err(|e| {
+        let logs: Vec<String> = inst
+            .logs()
+            .iter()
+            .rev()
+            .take(3)
+            .map(|r| r.message.clone())
+            .collect();
+        format!("{name}: {what} failed: {e} ({})", logs.join(" | "))
+    })
+}
+
+impl<'a> Master<'a> {
+    /// Instantiates every component, sets its parameters, sets up the experiment from
+    /// `start` (no stop time) and initialises, propagating the initial outputs to the inputs
+    /// once per component in initialisation mode.
+    pub fn new(system: &System, fmus: &[LoadedFmu<'a>], start: f64) -> Result<Master<'a>, String> {
+        let descriptions: Vec<(&str, FmiModelDescription)> = fmus
+            .iter()
+            .map(|f| (f.identifier, f.description.clone()))
+            .collect();
+        system.check(&descriptions)?;
+        let mut names = Vec::new();
+        let mut descs = Vec::new();
+        let mut instances = Vec::new();
+        for c in &system.components {
+            let f = fmus
+                .iter()
+                .find(|f| f.identifier == c.identifier)
+                .ok_or_else(|| format!("no FMU {}", c.identifier))?;
+            let mut inst = Instance::instantiate(
+                f.library,
+                &c.name,
+                &f.description.guid,
+                &f.resources,
+                false,
+                false,
+            )
+            .map_err(|e| format!("{}: fmi2Instantiate failed: {e}", c.name))?;
+            for (name, value) in &c.parameters {
+                let (vr, _) = f
+                    .description
+                    .variable(name)
+                    .ok_or_else(|| format!("{}: no variable {name}", c.name))?;
+                let st = match value {
+                    ParamValue::Real(x) => inst.set_real(&[vr], &[*x]),
+                    ParamValue::Integer(i) => inst.set_integer(&[vr], &[*i]),
+                };
+                checked(&inst, &c.name, &format!("setting {name}"), st)?;
+            }
+            let st = inst.setup_experiment(None, start, None);
+            checked(&inst, &c.name, "fmi2SetupExperiment", st)?;
+            let st = inst.enter_initialization_mode();
+            checked(&inst, &c.name, "fmi2EnterInitializationMode", st)?;
+            names.push(c.name.clone());
+            descs.push(f.description);
+            instances.push(inst);
+        }
+        let index = |n: &str| {
+            names
+                .iter()
+                .position(|m| m == n)
+                .ok_or(format!("no component {n}"))
+        };
+        let vr = |i: usize, var: &str| {
+            descs[i]
+                .variable(var)
+                .map(|(vr, _)| vr)
+                .ok_or(format!("{}: no variable {var}", names[i]))
+        };
+        let mut links = Vec::new();
+        for k in &system.connections {
+            let (a, b) = (index(&k.from.0)?, index(&k.to.0)?);
+            links.push((a, vr(a, &k.from.1)?, b, vr(b, &k.to.1)?));
+        }
+        let mut master = Master {
+            names,
+            descriptions: descs,
+            instances,
+            links,
+            t: start,
+        };
+        for _ in 0..master.instances.len() {
+            master.transfer()?;
+        }
+        for (inst, name) in master.instances.iter_mut().zip(&master.names) {
+            let st = inst.exit_initialization_mode();
+            checked(inst, name, "fmi2ExitInitializationMode", st)?;
+        }
+        master.transfer()?;
+        Ok(master)
+    }
+
+    /// Copies every connected output to its input.
+    fn transfer(&mut self) -> Result<(), String> {
+        let mut values = Vec::with_capacity(self.links.len());
+        for &(a, vr_a, _, _) in &self.links {
+            let v = self.instances[a]
+                .get_real(&[vr_a])
+                .map_err(|e| format!("{}: fmi2GetReal failed: {e}", self.names[a]))?[0];
+            values.push(v);
+        }
+        for (&(_, _, b, vr_b), v) in self.links.iter().zip(values) {
+            let st = self.instances[b].set_real(&[vr_b], &[v]);
+            checked(&self.instances[b], &self.names[b], "fmi2SetReal", st)?;
+        }
+        Ok(())
+    }
+
+    /// One communication step of `h` s: every instance steps with the inputs it holds, then
+    /// every connection transfers.
+    pub fn step(&mut self, h: f64) -> Result<(), String> {
+        let t = self.t;
+        for (inst, name) in self.instances.iter_mut().zip(&self.names) {
+            let st = inst.do_step(t, h, true);
+            checked(inst, name, &format!("fmi2DoStep(t = {t}, h = {h})"), st)?;
+        }
+        self.transfer()?;
+        self.t = t + h;
+        Ok(())
+    }
+
+    /// The time, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The Real variable `var` of component `comp`.
+    pub fn get(&self, comp: &str, var: &str) -> Result<f64, String> {
+        let i = self
+            .names
+            .iter()
+            .position(|n| n == comp)
+            .ok_or_else(|| format!("no component {comp}"))?;
+        let (vr, _) = self.descriptions[i]
+            .variable(var)
+            .ok_or_else(|| format!("{comp}: no variable {var}"))?;
+        self.instances[i]
+            .get_real(&[vr])
+            .map(|v| v[0])
+            .map_err(|e| format!("{comp}.{var}: fmi2GetReal failed: {e}"))
+    }
+
+    /// Terminates every instance.
+    pub fn terminate(&mut self) -> Result<(), String> {
+        for (inst, name) in self.instances.iter_mut().zip(&self.names) {
+            let st = inst.terminate();
+            checked(inst, name, "fmi2Terminate", st)?;
+        }
+        Ok(())
+    }
+}

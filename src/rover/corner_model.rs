@@ -1,0 +1,432 @@
+//! `LunarRoverCorner`: one corner of the rover ([`super::corner::Corner`], run by
+//! [`super::corner_run::CornerRun`]) behind the generic FMI 2.0 layer, for the rover as a
+//! system of FMUs: inputs the chassis attachment point's height `z_a` and velocity `v_a`
+//! (deviations from static, held over each communication step), output the suspension's
+//! force `F` on the chassis (deviation from static), plus the wheel's own outputs and metrics.
+
+use super::corner::{Corner, Track};
+use super::corner_run::{CornerInputs, CornerRun, STATES};
+use crate::codec::{ByteReader, ByteWriter};
+use crate::error::{ParamError, SimError};
+use crate::model_description::enums::ContactModel;
+use crate::model_description::rover_corner::{
+    self as md, BOOLEAN_INDEX, Calculated, GUID, INTEGER_INDEX, Inputs, Outputs, Params,
+    REAL_INDEX, VARIABLE_VRS,
+};
+use crate::params::V_LIMIT;
+use fmi2::export::instance::within_declared_bounds;
+use fmi2::export::{Experiment, Interface, Model, ModelInfo};
+use model_description::table::{BaseKind, BaseType, Causality};
+
+impl Params {
+    /// The quarter car's parameters of this corner (its wheel, suspension, soil and road;
+    /// the quarter car's other parameters at their defaults, unused by a corner).
+    pub fn quarter_car(&self) -> crate::params::Params {
+        crate::params::Params {
+            r: self.r,
+            b: self.b,
+            m1: self.m1,
+            m2: self.m2,
+            k: self.k,
+            c: self.c,
+            g: self.g,
+            contact_model: self.contact_model,
+            load_law: self.load_law,
+            soil_preset: self.soil_preset,
+            kc: self.kc,
+            kphi: self.kphi,
+            n: self.n,
+            cohesion: self.cohesion,
+            phi: self.phi,
+            shear_k: self.shear_k,
+            c1: self.c1,
+            c2: self.c2,
+            c_s: self.c_s,
+            kt: self.kt,
+            zeta_t: self.zeta_t,
+            road_method: self.road_method.into(),
+            road_class: self.road_class,
+            seed: self.seed,
+            x_start: self.x_start,
+            gd_n0: self.gd_n0,
+            w: self.w,
+            dx_road: self.dx_road,
+            n00: self.n00,
+            h_max: self.h_max,
+            ..crate::params::Params::default()
+        }
+    }
+
+    /// The track the wheel rolls on.
+    pub fn wheel_track(&self) -> Result<Track, ParamError> {
+        match self.track {
+            0 => Ok(Track::Left),
+            1 => Ok(Track::Right),
+            t => Err(ParamError::new(
+                "track",
+                f64::from(t),
+                "track = 0 (left) or 1 (right)",
+            )),
+        }
+    }
+
+    /// Checks every parameter: the declared ranges, the quarter car's rules for the rows it
+    /// shares, the track and the contact models a corner provides.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.check_declared_ranges()?;
+        self.wheel_track()?;
+        if self.contact_model == ContactModel::SoilHysteretic {
+            return Err(ParamError::new(
+                "contact_model",
+                ContactModel::SoilHysteretic as i32 as f64,
+                "contact_model = rigid (1) or soil (2): the hysteretic soil's node memory belongs to one wheel's path, which the rover's corners would not share",
+            ));
+        }
+        self.quarter_car().validate()
+    }
+
+    /// The corner of these parameters, set up at its static equilibrium.
+    pub fn corner(&self) -> Result<Corner, SimError> {
+        self.validate()?;
+        let track = self.wheel_track()?;
+        Corner::new(&self.quarter_car(), self.x_offset, track)
+    }
+}
+
+/// The corner behind `LunarRoverCorner`'s FMI functions.
+#[derive(Clone, Debug)]
+pub struct CornerModel {
+    params: Params,
+    inputs: Inputs,
+    run: Option<CornerRun>,
+}
+
+/// The static description of the corner for the FMI layer.
+static INFO: ModelInfo = ModelInfo {
+    identifier: md::TABLE.model_identifier,
+    guid: GUID,
+    variables: md::TABLE.variables,
+    vrs: &VARIABLE_VRS,
+    real_index: &REAL_INDEX,
+    integer_index: &INTEGER_INDEX,
+    boolean_index: &BOOLEAN_INDEX,
+    log_categories: md::TABLE.log_categories,
+    state_magic: b"CORNERST",
+    model_exchange: None,
+};
+
+/// The inputs of a run.
+fn run_inputs(i: &Inputs) -> CornerInputs {
+    CornerInputs {
+        z_a: i.z_a,
+        v_a: i.v_a,
+        v: i.v,
+        s: i.s,
+    }
+}
+
+/// The outputs of `run` under `inputs`, if every one is finite.
+fn outputs_of(run: &mut CornerRun, inputs: &Inputs) -> Result<Outputs, String> {
+    let now = run.instant(&run_inputs(inputs));
+    let m = run.metrics();
+    let x = run.state();
+    let o = Outputs {
+        force: now.force,
+        y2: x[0],
+        v2: x[1],
+        a2: now.wheel.acceleration,
+        d: now.deflection,
+        distance: run.corner().wheel_position(x[2]),
+        q: now.wheel.contact.ground,
+        z: now.wheel.contact.sinkage,
+        fz: now.wheel.contact.fz,
+        rc: now.wheel.contact.resistance,
+        in_contact: now.wheel.contact.in_contact(),
+        dlc: m.dlc,
+        d_rms: m.d_rms,
+        d_peak: m.d_peak,
+        airborne_fraction: m.airborne_fraction,
+        z_rms: m.z_rms,
+        z_peak: m.z_peak,
+    };
+    match o.first_non_finite() {
+        None => Ok(o),
+        Some((name, value)) => Err(format!(
+            "{name} = {value} is not a finite number at t = {} s",
+            run.time()
+        )),
+    }
+}
+
+/// The calculated parameters of `corner`.
+fn calculated_of(corner: &Corner) -> Calculated {
+    let p = corner.params();
+    Calculated {
+        f_static: p.m1 * p.g,
+        z0: corner.static_sinkage(),
+        y2_static: corner.static_height(),
+    }
+}
+
+impl CornerModel {
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// A run at the start with the current parameters (for the values asked before the run).
+    fn trial_run(&self) -> Result<CornerRun, String> {
+        let corner = self
+            .params
+            .corner()
+            .map_err(|e| format!("values are not available with the current parameters: {e}"))?;
+        CornerRun::start(corner, 0.0).map_err(|e| e.to_string())
+    }
+
+    /// The outputs now (before the run: at its start).
+    fn outputs(&mut self) -> Result<Outputs, String> {
+        let inputs = self.inputs;
+        match &mut self.run {
+            Some(run) => outputs_of(run, &inputs),
+            None => outputs_of(&mut self.trial_run()?, &inputs),
+        }
+    }
+
+    /// The calculated parameters (before the run: of the current parameters).
+    fn calculated(&self) -> Result<Calculated, String> {
+        let c = match &self.run {
+            Some(run) => calculated_of(run.corner()),
+            None => calculated_of(self.trial_run()?.corner()),
+        };
+        match c.first_non_finite() {
+            None => Ok(c),
+            Some((name, value)) => Err(format!("{name} = {value} is not a finite number")),
+        }
+    }
+}
+
+impl Model for CornerModel {
+    const INFO: &'static ModelInfo = &INFO;
+
+    fn new() -> Self {
+        CornerModel {
+            params: Params::default(),
+            inputs: Inputs::default(),
+            run: None,
+        }
+    }
+
+    fn initialize(&mut self, start: f64, _interface: Interface) -> Result<String, String> {
+        let corner = self.params.corner().map_err(|e| e.to_string())?;
+        let mut run = CornerRun::start(corner, start).map_err(|e| e.to_string())?;
+        outputs_of(&mut run, &self.inputs)?;
+        let c = calculated_of(run.corner());
+        let message = format!(
+            "initialised: wheel at X = {} m on the {} track (seed {}), static height y2 = {} m, sinkage z0 = {} m, F_static = {} N",
+            run.corner().wheel_position(run.state()[2]),
+            if self.params.track == 0 {
+                "left"
+            } else {
+                "right"
+            },
+            run.corner().params().seed,
+            c.y2_static,
+            c.z0,
+            c.f_static
+        );
+        self.run = Some(run);
+        Ok(message)
+    }
+
+    fn is_running(&self) -> bool {
+        self.run.is_some()
+    }
+
+    fn time(&self) -> Option<f64> {
+        self.run.as_ref().map(|r| r.time())
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
+        let inputs = self.inputs;
+        let run = self.run.as_mut().ok_or("no run (internal error)")?;
+        let mut next = run.clone();
+        next.advance(h, &run_inputs(&inputs))
+            .map_err(|e| e.to_string())?;
+        outputs_of(&mut next, &inputs)?;
+        *run = next;
+        Ok(())
+    }
+
+    fn get_real(&mut self, index: usize) -> Result<f64, String> {
+        let var = &md::TABLE.variables[index];
+        match var.causality {
+            Causality::Parameter => self.params.real(index),
+            Causality::Input => self.inputs.real(index),
+            Causality::CalculatedParameter => self.calculated()?.real(index),
+            _ => self.outputs()?.real(index),
+        }
+        .ok_or_else(|| format!("'{}' is not bound (internal error)", var.name))
+    }
+
+    fn get_integer(&mut self, index: usize) -> Result<i32, String> {
+        self.params.integer(index).ok_or_else(|| {
+            format!(
+                "'{}' is not an Integer parameter",
+                md::TABLE.variables[index].name
+            )
+        })
+    }
+
+    fn get_boolean(&mut self, index: usize) -> Result<bool, String> {
+        let var = &md::TABLE.variables[index];
+        self.outputs()?
+            .boolean(index)
+            .ok_or_else(|| format!("'{}' is not a Boolean", var.name))
+    }
+
+    fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
+        let var = &md::TABLE.variables[index];
+        match var.causality {
+            Causality::Input => {
+                let mut inputs = self.inputs;
+                inputs.set_real(index, value);
+                inputs.check_declared_ranges().map_err(|e| e.to_string())?;
+                if let Some(run) = &mut self.run {
+                    outputs_of(&mut run.clone(), &inputs)?;
+                }
+                self.inputs = inputs;
+                Ok(())
+            }
+            Causality::Parameter => {
+                let mut p = self.params.clone();
+                p.set_real(index, value);
+                match p.validate() {
+                    Err(e) if e.name == var.name => return Err(e.to_string()),
+                    _ => {}
+                }
+                self.params = p;
+                Ok(())
+            }
+            _ => Err(format!("'{}' cannot be set", var.name)),
+        }
+    }
+
+    fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
+        let var = &md::TABLE.variables[index];
+        let mut p = self.params.clone();
+        if !p.set_integer(index, value)? {
+            return Err(format!("'{}' cannot be set", var.name));
+        }
+        match p.validate() {
+            Err(e) if e.name == var.name => return Err(e.to_string()),
+            _ => {}
+        }
+        self.params = p;
+        Ok(())
+    }
+
+    fn set_boolean(&mut self, index: usize, _value: bool) -> Result<(), String> {
+        Err(format!(
+            "'{}' cannot be set",
+            md::TABLE.variables[index].name
+        ))
+    }
+
+    fn save(&self, w: &mut ByteWriter) {
+        for (i, v) in md::TABLE.variables.iter().enumerate() {
+            if v.causality != Causality::Parameter {
+                continue;
+            }
+            match v.kind() {
+                BaseKind::Real => w.f64(self.params.real(i).unwrap_or(0.0)),
+                _ => w.i64(i64::from(self.params.integer(i).unwrap_or(0))),
+            }
+        }
+        let i = &self.inputs;
+        for v in [i.z_a, i.v_a, i.v, i.s] {
+            w.f64(v);
+        }
+        match &self.run {
+            Some(run) => {
+                w.u32(1);
+                w.f64(run.time());
+                for v in run.state() {
+                    w.f64(*v);
+                }
+                let (d_peak, z_peak) = run.peaks();
+                w.f64(d_peak);
+                w.f64(z_peak);
+            }
+            None => w.u32(0),
+        }
+    }
+
+    fn load(
+        r: &mut ByteReader<'_>,
+        experiment: Experiment,
+        _running: bool,
+    ) -> Result<Self, String> {
+        let mut params = Params::default();
+        for (i, v) in md::TABLE.variables.iter().enumerate() {
+            if v.causality != Causality::Parameter {
+                continue;
+            }
+            match v.base {
+                BaseType::Real => {
+                    let x = r.f64()?;
+                    if !x.is_finite() {
+                        return Err(format!("parameter {} = {x} is not finite", v.name));
+                    }
+                    within_declared_bounds(v, x)?;
+                    params.set_real(i, x);
+                }
+                _ => {
+                    let x = r.i64()?;
+                    let x = i32::try_from(x)
+                        .map_err(|_| format!("integer parameter {} = {x} out of range", v.name))?;
+                    params.set_integer(i, x)?;
+                }
+            }
+        }
+        let inputs = Inputs {
+            z_a: r.f64()?,
+            v_a: r.f64()?,
+            v: r.f64()?,
+            s: r.f64()?,
+        };
+        inputs.check_declared_ranges().map_err(|e| e.to_string())?;
+        let mut model = CornerModel {
+            params,
+            inputs,
+            run: None,
+        };
+        match r.u32()? {
+            0 => {}
+            1 => {
+                let t = r.f64()?;
+                let mut x = [0.0; STATES];
+                for v in &mut x {
+                    *v = r.f64()?;
+                }
+                let peaks = (r.f64()?, r.f64()?);
+                let corner = model.params.corner().map_err(|e| e.to_string())?;
+                // The distance a run can have reached: a master cannot make the corner
+                // generate road without bound.
+                let elapsed = t - experiment.start;
+                let reach = V_LIMIT * elapsed.max(0.0) * (1.0 + 1e-9) + 1e-9;
+                let travelled = x[2] - model.params.x_start;
+                if !(travelled.is_finite() && (-1e-9..=reach).contains(&travelled)) {
+                    return Err(format!(
+                        "distance travelled {travelled} m after {elapsed} s (allowed: 0 to {V_LIMIT} m/s * {elapsed} s)"
+                    ));
+                }
+                let mut run = CornerRun::restore(corner, experiment.start, t, x, peaks)?;
+                outputs_of(&mut run, &model.inputs)
+                    .map_err(|e| format!("it is no state of this model: {e}"))?;
+                model.run = Some(run);
+            }
+            f => return Err(format!("bad run flag {f}")),
+        }
+        Ok(model)
+    }
+}

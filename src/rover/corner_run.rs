@@ -1,0 +1,308 @@
+//! A run of one corner on its own (the physics of the corner FMU, free of FMI): the wheel of
+//! a [`Corner`] under an attachment point whose height and velocity are given and held over
+//! each step (zero-order hold, the FMI 2.0 semantics of an input without derivatives),
+//! integrated by the classical RK4 at sub-steps of at most `h_max`, with the wheel's ride
+//! metrics integrated along.
+
+use super::corner::{Corner, WheelEvaluation};
+use crate::error::SimError;
+
+/// Wheel-centre height, m.
+const Y2: usize = 0;
+/// Wheel vertical velocity, m/s.
+const V2: usize = 1;
+/// Distance of the vehicle's reference point along the road, m.
+const X: usize = 2;
+/// Integral of Fz, N*s.
+const I_FZ: usize = 3;
+/// Integral of Fz^2, N^2*s.
+const I_FZ2: usize = 4;
+/// Integral of the deflection squared, m^2*s.
+const I_D2: usize = 5;
+/// Integral of the positive sinkage squared, m^2*s.
+const I_Z2: usize = 6;
+/// Time airborne, s.
+const I_AIR: usize = 7;
+/// Length of the state.
+pub const STATES: usize = 8;
+
+/// The run's state: `[y2, v2, X, int Fz, int Fz^2, int d^2, int max(z,0)^2, t_air]`.
+pub type CornerState = [f64; STATES];
+
+/// What the chassis and the driver give the corner, held over a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CornerInputs {
+    /// Attachment point height, deviation from static, m.
+    pub z_a: f64,
+    /// Attachment point vertical velocity, m/s.
+    pub v_a: f64,
+    /// Forward speed, m/s.
+    pub v: f64,
+    /// Wheel slip.
+    pub s: f64,
+}
+
+/// The corner's quantities at an instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CornerInstant {
+    /// Force of the suspension on the chassis, up, deviation from static, N.
+    pub force: f64,
+    /// The wheel's evaluation.
+    pub wheel: WheelEvaluation,
+    /// Suspension deflection from static, m.
+    pub deflection: f64,
+}
+
+/// The ride metrics of the wheel since the start.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CornerMetrics {
+    /// Dynamic load coefficient std(Fz) / ((m1 + m2)*g).
+    pub dlc: f64,
+    /// RMS suspension deflection, m.
+    pub d_rms: f64,
+    /// Peak |deflection|, m.
+    pub d_peak: f64,
+    /// Fraction of the time airborne.
+    pub airborne_fraction: f64,
+    /// RMS of the positive sinkage, m.
+    pub z_rms: f64,
+    /// Peak sinkage, m (0 if never in contact).
+    pub z_peak: f64,
+}
+
+/// A corner's run.
+#[derive(Clone, Debug)]
+pub struct CornerRun {
+    corner: Corner,
+    /// Start time, s.
+    start: f64,
+    /// Time, s.
+    t: f64,
+    x: CornerState,
+    /// Peak |deflection| at the sub-step ends, m.
+    d_peak: f64,
+    /// Peak sinkage at the sub-step ends, m.
+    z_peak: f64,
+}
+
+impl CornerRun {
+    /// The corner at rest at its static equilibrium at time `start`, the vehicle's reference
+    /// point at the parameters' `x_start`. Refuses an `h_max` too long for the explicit
+    /// integration of the wheel on its suspension and contact.
+    pub fn start(corner: Corner, start: f64) -> Result<CornerRun, SimError> {
+        check_step(&corner)?;
+        let mut x = [0.0; STATES];
+        x[Y2] = corner.static_height();
+        x[X] = corner.params().x_start;
+        Ok(CornerRun {
+            corner,
+            start,
+            t: start,
+            x,
+            d_peak: 0.0,
+            z_peak: 0.0,
+        })
+    }
+
+    /// The corner.
+    pub fn corner(&self) -> &Corner {
+        &self.corner
+    }
+
+    /// Time, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Start time, s.
+    pub fn start_time(&self) -> f64 {
+        self.start
+    }
+
+    /// The state.
+    pub fn state(&self) -> &CornerState {
+        &self.x
+    }
+
+    /// The peaks (|deflection|, sinkage) sampled so far, m.
+    pub fn peaks(&self) -> (f64, f64) {
+        (self.d_peak, self.z_peak)
+    }
+
+    /// A run restored from its parts (an FMU state): the time, the state and the peaks.
+    /// Checks that each is finite and that the time is not before the start.
+    pub fn restore(
+        corner: Corner,
+        start: f64,
+        t: f64,
+        x: CornerState,
+        (d_peak, z_peak): (f64, f64),
+    ) -> Result<CornerRun, String> {
+        if !(t.is_finite() && t >= start) {
+            return Err(format!("time {t} s (allowed: finite, at least {start} s)"));
+        }
+        if let Some(j) = x.iter().position(|v| !v.is_finite()) {
+            return Err(format!("state {j} = {} is not finite", x[j]));
+        }
+        if let Some(j) = [I_FZ, I_FZ2, I_D2, I_Z2, I_AIR]
+            .into_iter()
+            .find(|&j| x[j] < 0.0)
+        {
+            return Err(format!("integral {j} = {} (allowed: >= 0)", x[j]));
+        }
+        if !(d_peak.is_finite() && d_peak >= 0.0 && z_peak.is_finite() && z_peak >= 0.0) {
+            return Err(format!(
+                "peaks {d_peak} m and {z_peak} m (allowed: finite, >= 0)"
+            ));
+        }
+        Ok(CornerRun {
+            corner,
+            start,
+            t,
+            x,
+            d_peak,
+            z_peak,
+        })
+    }
+
+    /// The right-hand side at `t`, `x` under `u`: writes dx/dt, returns the evaluation.
+    fn derivatives(
+        &mut self,
+        t: f64,
+        x: &CornerState,
+        u: &CornerInputs,
+        dx: &mut CornerState,
+    ) -> CornerInstant {
+        let wheel = self
+            .corner
+            .wheel(t, (u.z_a, u.v_a), (x[Y2], x[V2]), x[X], u.v, u.s);
+        let d = self.corner.deflection(u.z_a, x[Y2]);
+        let fz = wheel.contact.fz;
+        let zp = wheel.contact.sinkage.max(0.0);
+        dx[Y2] = x[V2];
+        dx[V2] = wheel.acceleration;
+        dx[X] = u.v;
+        dx[I_FZ] = fz;
+        dx[I_FZ2] = fz * fz;
+        dx[I_D2] = d * d;
+        dx[I_Z2] = zp * zp;
+        dx[I_AIR] = if wheel.contact.in_contact() { 0.0 } else { 1.0 };
+        CornerInstant {
+            force: -wheel.suspension,
+            wheel,
+            deflection: d,
+        }
+    }
+
+    /// The corner's quantities now under the inputs `u`.
+    pub fn instant(&mut self, u: &CornerInputs) -> CornerInstant {
+        let x = self.x;
+        let mut dx = [0.0; STATES];
+        self.derivatives(self.t, &x, u, &mut dx)
+    }
+
+    /// Advances by `h` s under the inputs `u` held, in `ceil(h / h_max)` equal RK4 sub-steps.
+    /// On error (a value that is not finite) the run is unchanged.
+    pub fn advance(&mut self, h: f64, u: &CornerInputs) -> Result<(), SimError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(SimError::Step(format!("step {h} s (allowed: finite, > 0)")));
+        }
+        let n = (h / self.corner.params().h_max).ceil().max(1.0);
+        if n > 1e9 {
+            return Err(SimError::Step(format!(
+                "step {h} s needs {n} sub-steps of at most h_max (allowed: at most 1e9)"
+            )));
+        }
+        let n = n as u64;
+        let sub = h / n as f64;
+        let mut trial = self.clone();
+        for j in 0..n {
+            let t0 = self.t + j as f64 * sub;
+            trial.rk4(t0, sub, u);
+            let now = trial.instant(u);
+            trial.d_peak = trial.d_peak.max(now.deflection.abs());
+            trial.z_peak = trial.z_peak.max(now.wheel.contact.sinkage);
+        }
+        trial.t = self.t + h;
+        if let Some(j) = trial.x.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::Step(format!(
+                "the corner's state {j} became {} in the step from t = {} s",
+                trial.x[j], self.t
+            )));
+        }
+        *self = trial;
+        Ok(())
+    }
+
+    /// One classical RK4 step of `h` from `t`.
+    fn rk4(&mut self, t: f64, h: f64, u: &CornerInputs) {
+        let x = self.x;
+        let add = |k: &CornerState, f: f64| {
+            let mut y = x;
+            for j in 0..STATES {
+                y[j] += f * k[j];
+            }
+            y
+        };
+        let (mut k1, mut k2, mut k3, mut k4) =
+            ([0.0; STATES], [0.0; STATES], [0.0; STATES], [0.0; STATES]);
+        self.derivatives(t, &x, u, &mut k1);
+        self.derivatives(t + 0.5 * h, &add(&k1, 0.5 * h), u, &mut k2);
+        self.derivatives(t + 0.5 * h, &add(&k2, 0.5 * h), u, &mut k3);
+        self.derivatives(t + h, &add(&k3, h), u, &mut k4);
+        for j in 0..STATES {
+            self.x[j] = x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+    }
+
+    /// The metrics since the start (zero before any time has passed).
+    pub fn metrics(&self) -> CornerMetrics {
+        let elapsed = self.t - self.start;
+        let mean = |j: usize| {
+            if elapsed > 0.0 {
+                // Rounding of an integral of a square near zero counts as zero.
+                (self.x[j] / elapsed).max(0.0)
+            } else {
+                0.0
+            }
+        };
+        let fz_mean = mean(I_FZ);
+        let fz_var = (mean(I_FZ2) - fz_mean * fz_mean).max(0.0);
+        CornerMetrics {
+            dlc: fz_var.sqrt() / self.corner.static_load(),
+            d_rms: mean(I_D2).sqrt(),
+            d_peak: self.d_peak,
+            airborne_fraction: mean(I_AIR).min(1.0),
+            z_rms: mean(I_Z2).sqrt(),
+            z_peak: self.z_peak,
+        }
+    }
+}
+
+/// Refuses an `h_max` longer than `1/lambda`, with `lambda` the fastest rate of the wheel on
+/// its suspension and its contact at static load: the damping rates `(c + c_contact)/m2` plus
+/// the undamped frequency `sqrt((k + k_contact)/m2)`. The classical RK4 is stable to
+/// `|lambda*h|` of about 2.8; the margin covers the soil's stiffness growing with the load.
+fn check_step(corner: &Corner) -> Result<(), SimError> {
+    let p = corner.params();
+    let (k_contact, c_contact) = match p.contact_model {
+        crate::params::ContactModel::Rigid => (p.kt, p.ct()),
+        _ => {
+            let wheel = crate::contact::wheel_soil(p);
+            let z0 = corner.static_sinkage();
+            (wheel.vertical_load_and_stiffness(z0, 0.0).1, p.c_s)
+        }
+    };
+    let lambda = (p.c + c_contact) / p.m2 + ((p.k + k_contact) / p.m2).sqrt();
+    let limit = 1.0 / lambda;
+    if p.h_max > limit {
+        return Err(SimError::Param(crate::error::ParamError::new(
+            "h_max",
+            p.h_max,
+            format!(
+                "h_max <= {limit:.3e} s (1 / the wheel's fastest rate {lambda:.1} 1/s: (c + contact damping)/m2 + sqrt((k + contact stiffness {k_contact:.4e} N/m)/m2), for the explicit RK4)"
+            ),
+        )));
+    }
+    Ok(())
+}

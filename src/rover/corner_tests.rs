@@ -1,0 +1,226 @@
+//! Tests of a corner on its own (`corner_run`) and of its FMI model (`corner_model`).
+
+use super::corner::{Corner, RIGHT_SEED_OFFSET, Track};
+use super::corner_model::CornerModel;
+use super::corner_run::{CornerInputs, CornerRun};
+use crate::codec::{ByteReader, ByteWriter};
+use crate::model_description::rover_corner::{NAME_INDEX, Params as CornerParams};
+use crate::params::{ContactModel, Params};
+use crate::simulation::Simulation;
+use fmi2::export::{Experiment, Interface, Model};
+
+fn held(z_a: f64, v_a: f64) -> CornerInputs {
+    CornerInputs {
+        z_a,
+        v_a,
+        v: crate::params::Inputs::default().v,
+        s: 0.0,
+    }
+}
+
+fn run(p: &Params, x_offset: f64, track: Track) -> CornerRun {
+    CornerRun::start(Corner::new(p, x_offset, track).expect("corner"), 0.0).expect("run")
+}
+
+fn index(name: &str) -> usize {
+    NAME_INDEX
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, i)| *i)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+}
+
+#[test]
+fn the_corner_starts_at_rest_with_no_force_on_the_chassis() {
+    for contact_model in [ContactModel::Soil, ContactModel::Rigid] {
+        let p = Params {
+            contact_model,
+            h_max: 1e-4,
+            ..Params::default()
+        };
+        let mut r = run(&p, 0.0, Track::Left);
+        let now = r.instant(&held(0.0, 0.0));
+        assert_eq!(now.force, 0.0, "{contact_model:?}");
+        assert_eq!(now.deflection, 0.0);
+        if contact_model == ContactModel::Soil {
+            // The rigid contact's damper sees the road's rate under the moving wheel.
+            assert!(now.wheel.acceleration.abs() < 1e-9, "{now:?}");
+        }
+        let load = now.wheel.contact.fz;
+        assert!(
+            (load - r.corner().static_load()).abs() < 1e-9 * load
+                || contact_model == ContactModel::Rigid
+        );
+    }
+}
+
+#[test]
+fn a_lifted_attachment_settles_where_suspension_and_contact_balance() {
+    // Standing still (v = 0): the attachment 10 mm up pulls the wheel up, the contact unloads
+    // by the suspension's pull and the chassis feels it as a downward force.
+    let p = Params {
+        h_max: 1e-4,
+        ..Params::default()
+    };
+    let mut r = run(&p, 0.0, Track::Left);
+    let u = CornerInputs {
+        v: 0.0,
+        ..held(0.01, 0.0)
+    };
+    for _ in 0..500 {
+        r.advance(1e-2, &u).expect("step");
+    }
+    let now = r.instant(&u);
+    let load = r.corner().static_load();
+    assert!(now.force < 0.0 && now.force > -p.k * 0.01, "{}", now.force);
+    assert!(
+        (now.wheel.contact.fz - (load + now.force)).abs() < 1e-6,
+        "Fz {} vs {}",
+        now.wheel.contact.fz,
+        load + now.force
+    );
+    assert!(now.wheel.acceleration.abs() < 1e-6);
+}
+
+#[test]
+fn the_rear_wheel_rolls_over_the_front_wheels_road_and_the_right_track_is_another() {
+    let p = Params {
+        x_start: 5.0,
+        ..Params::default()
+    };
+    let wheelbase = 2.29;
+    let mut front = Corner::new(&p, 0.0, Track::Left).unwrap();
+    let mut rear = Corner::new(&p, -wheelbase, Track::Left).unwrap();
+    let mut right = Corner::new(&p, 0.0, Track::Right).unwrap();
+    assert_eq!(right.params().seed, p.seed + RIGHT_SEED_OFFSET);
+    let (mut same, mut differ) = (0.0f64, 0.0f64);
+    for k in 0..2000 {
+        let x = 5.0 + k as f64 * 0.01;
+        same = same.max((front.road_height(x) - rear.road_height(x + wheelbase)).abs());
+        differ = differ.max((front.road_height(x) - right.road_height(x)).abs());
+    }
+    assert!(same < 1e-12, "rear vs front a wheelbase later: {same:e}");
+    assert!(differ > 1e-3, "left vs right track: {differ:e}");
+}
+
+#[test]
+fn under_the_quarter_cars_body_motion_the_corner_is_the_quarter_cars_wheel() {
+    // The quarter car's sprung mass, recorded every 0.1 ms, drives the corner's attachment
+    // (held over each 0.1 ms): the corner's wheel follows the quarter car's to the hold's
+    // first-order error. Same wheel, suspension, contact and road.
+    let p = Params {
+        h_max: 1e-4,
+        ..Params::default()
+    };
+    let mut qc = Simulation::new(&p).expect("quarter car");
+    let mut r = run(&p, 0.0, Track::Left);
+    let y1_static = qc.state()[0];
+    assert!((qc.state()[2] - r.corner().static_height()).abs() < 1e-12);
+    let (h, mut worst, mut range) = (1e-4, 0.0f64, (f64::MAX, f64::MIN));
+    for k in 0..30_000 {
+        let s = *qc.state();
+        let u = held(s[0] - y1_static, s[1]);
+        qc.advance(k as f64 * h, h).expect("quarter car step");
+        r.advance(h, &u).expect("corner step");
+        let y2 = r.state()[0];
+        worst = worst.max((y2 - qc.state()[2]).abs());
+        range = (range.0.min(y2), range.1.max(y2));
+    }
+    let pp = range.1 - range.0;
+    eprintln!("corner vs quarter car wheel over 3 s: {worst:.2e} m of {pp:.3e} m peak-to-peak");
+    assert!(pp > 5e-3, "the wheel moved {pp} m");
+    assert!(worst < 2e-3 * pp, "{worst:e}");
+}
+
+#[test]
+fn an_h_max_too_long_for_rk4_is_refused_by_name() {
+    let p = Params {
+        contact_model: ContactModel::Rigid,
+        h_max: 5e-3,
+        ..Params::default()
+    };
+    let e = CornerRun::start(Corner::new(&p, 0.0, Track::Left).unwrap(), 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("h_max = 0.005") && e.contains("h_max <= "),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_model_refuses_what_a_corner_cannot_be() {
+    let mut m = CornerModel::new();
+    let e = m.set_integer(index("track"), 2).unwrap_err();
+    assert!(
+        e.contains("track = 2") && e.contains("0 (left) or 1 (right)"),
+        "{e}"
+    );
+    let e = m
+        .set_integer(index("contact_model"), ContactModel::SoilHysteretic as i32)
+        .unwrap_err();
+    assert!(e.contains("contact_model = 3"), "{e}");
+    m.set_integer(index("track"), 1).expect("the right track");
+    assert_eq!(m.params().track, 1);
+    // A rule on two parameters is checked when the run starts (either may be set first).
+    m.set_real(index("c1"), 0.9).unwrap();
+    m.set_real(index("c2"), 0.2).unwrap();
+    let e = m.initialize(0.0, Interface::CoSimulation).unwrap_err();
+    assert!(e.contains("c1 + c2"), "{e}");
+    assert!(!m.is_running());
+}
+
+#[test]
+fn a_saved_corner_continues_bit_for_bit_and_a_forged_one_is_refused() {
+    let exp = Experiment {
+        start: 0.0,
+        stop: None,
+    };
+    let mut a = CornerModel::new();
+    a.set_real(index("z_a"), 0.002).unwrap();
+    a.initialize(0.0, Interface::CoSimulation).unwrap();
+    for k in 0..37 {
+        a.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    let mut w = ByteWriter::new();
+    a.save(&mut w);
+    let mut b = CornerModel::load(&mut ByteReader::new(&w.buf), exp, true).expect("loads");
+    let outputs: Vec<usize> = ["F", "y2", "Fz", "dlc", "d_peak", "X"]
+        .iter()
+        .map(|n| index(n))
+        .collect();
+    for k in 37..300 {
+        a.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        b.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        for &i in &outputs {
+            assert_eq!(
+                a.get_real(i).unwrap().to_bits(),
+                b.get_real(i).unwrap().to_bits()
+            );
+        }
+    }
+    // A distance the speed limit cannot reach in 37 ms: X is the third state, after the
+    // parameters, the four inputs, the run flag and the time.
+    let mut forged = w.buf.clone();
+    let n = forged.len();
+    let at = n - 8 * (2 + 8) + 16;
+    forged[at..at + 8].copy_from_slice(&1e6f64.to_le_bytes());
+    let e = CornerModel::load(&mut ByteReader::new(&forged), exp, true).unwrap_err();
+    assert!(e.contains("distance travelled"), "{e}");
+    let mut truncated = w.buf.clone();
+    truncated.pop();
+    assert!(CornerModel::load(&mut ByteReader::new(&truncated), exp, true).is_err());
+}
+
+#[test]
+fn the_tables_shared_rows_bind_the_quarter_cars_values() {
+    let c = CornerParams::default().quarter_car();
+    let q = Params::default();
+    assert_eq!(
+        (c.r, c.b, c.m2, c.g, c.kc, c.kphi),
+        (q.r, q.b, q.m2, q.g, q.kc, q.kphi)
+    );
+    assert_eq!((c.k, c.c, c.m1), (q.k, q.c, q.m1));
+    assert_eq!(c.road_class, crate::road::RoadClass::C);
+    assert_eq!(c.road_method, crate::params::RoadMethod::Ar1);
+}
