@@ -9,7 +9,7 @@
 //
 // generationDateAndTime comes from SOURCE_DATE_EPOCH when set (reproducible builds).
 
-use model_description::models::{quarter_car, road_profile};
+use model_description::models::{quarter_car, road_profile, rover_chassis};
 use model_description::{codegen, describe};
 use std::error::Error;
 use std::path::PathBuf;
@@ -22,6 +22,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let models = [
         ("quarter_car", &quarter_car::TABLE),
         ("road_profile", &road_profile::TABLE),
+        ("rover_chassis", &rover_chassis::TABLE),
     ];
     for (module, table) in models {
         let date = describe::generation_date(table, epoch.as_deref())?;

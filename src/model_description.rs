@@ -3,7 +3,8 @@
 //! and the Rust bindings `build.rs` generates from them.
 //!
 //! [`quarter_car`] is `LunarRoverQuarterCar`; the items at the top of this module are its, for
-//! the FMI layer and the tests. [`road_profile`] is `RoadProfile`, the road as an FMU of its own.
+//! the FMI layer and the tests. [`road_profile`] is `RoadProfile`, the road as an FMU of its own,
+//! [`rover_chassis`] is `LunarRoverChassis`, the rover's body as an FMU of its own.
 //! [`enums`] holds the enumeration types of every table.
 
 /// `LunarRoverQuarterCar`: the generated bindings of its table.
@@ -26,6 +27,15 @@ pub mod road_profile {
     /// The table the bindings were generated from.
     pub const TABLE: model_description::table::ModelTable =
         model_description::models::road_profile::TABLE;
+}
+
+/// `LunarRoverChassis`: the generated bindings of its table.
+pub mod rover_chassis {
+    include!(concat!(env!("OUT_DIR"), "/rover_chassis.rs"));
+
+    /// The table the bindings were generated from.
+    pub const TABLE: model_description::table::ModelTable =
+        model_description::models::rover_chassis::TABLE;
 }
 
 /// The enumeration types of the tables, generated once each.

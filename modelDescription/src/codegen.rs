@@ -296,17 +296,21 @@ fn write_struct(s: &mut String, t: &ModelTable, group: Group) {
             "    pub fn integer(&self, index: usize) -> Option<i32> {{"
         )
         .unwrap();
-        writeln!(s, "        match index {{").unwrap();
-        for (i, v) in &ints {
-            let f = v.field_name();
-            match v.base {
-                BaseType::Enumeration(_) => {
-                    writeln!(s, "            {i} => Some(self.{f}.value()),").unwrap()
+        if ints.is_empty() {
+            writeln!(s, "        let _ = index;\n        None\n    }}\n").unwrap();
+        } else {
+            writeln!(s, "        match index {{").unwrap();
+            for (i, v) in &ints {
+                let f = v.field_name();
+                match v.base {
+                    BaseType::Enumeration(_) => {
+                        writeln!(s, "            {i} => Some(self.{f}.value()),").unwrap()
+                    }
+                    _ => writeln!(s, "            {i} => Some(self.{f}),").unwrap(),
                 }
-                _ => writeln!(s, "            {i} => Some(self.{f}),").unwrap(),
             }
+            writeln!(s, "            _ => None,\n        }}\n    }}\n").unwrap();
         }
-        writeln!(s, "            _ => None,\n        }}\n    }}\n").unwrap();
         if matches!(group, Group::Params | Group::Inputs) {
             writeln!(
                 s,
@@ -319,7 +323,16 @@ fn write_struct(s: &mut String, t: &ModelTable, group: Group) {
                 "    pub fn set_integer(&mut self, index: usize, value: i32) -> Result<bool, String> {{"
             )
             .unwrap();
-            writeln!(s, "        match index {{").unwrap();
+            if ints.is_empty() {
+                // A model without Integer parameters: nothing to set.
+                writeln!(
+                    s,
+                    "        let _ = (index, value);\n        Ok(false)\n    }}\n"
+                )
+                .unwrap();
+            } else {
+                writeln!(s, "        match index {{").unwrap();
+            }
             for (i, v) in &ints {
                 let f = v.field_name();
                 match v.base {
@@ -334,11 +347,13 @@ fn write_struct(s: &mut String, t: &ModelTable, group: Group) {
                     _ => writeln!(s, "            {i} => self.{f} = value,").unwrap(),
                 }
             }
-            writeln!(
-                s,
-                "            _ => return Ok(false),\n        }}\n        Ok(true)\n    }}\n"
-            )
-            .unwrap();
+            if !ints.is_empty() {
+                writeln!(
+                    s,
+                    "            _ => return Ok(false),\n        }}\n        Ok(true)\n    }}\n"
+                )
+                .unwrap();
+            }
         }
     }
     if !bools.is_empty() {
@@ -884,6 +899,28 @@ mod tests {
         let src = model_module(&crate::models::road_profile::TABLE, &road, "{g}", "/x.xml");
         assert!(src.contains("pub static STATE_VRS: [u32; 0] = [];"));
         assert!(src.contains("pub const NUMBER_OF_EVENT_INDICATORS: usize = 0;"));
+    }
+
+    #[test]
+    fn parameters_without_integers_still_answer_set_integer() {
+        // The chassis has Real parameters only: its integer and set_integer answer nothing,
+        // with no match of a single arm (unreachable code, clippy's match_single_binding).
+        let t = &crate::models::rover_chassis::TABLE;
+        let src = model_module(t, &describe::number(t), "{g}", "/x.xml");
+        for (f, none) in [
+            (
+                "pub fn set_integer(&mut self, index: usize, value: i32)",
+                "Ok(false)",
+            ),
+            ("pub fn integer(&self, index: usize)", "None"),
+        ] {
+            let body = src
+                .split(f)
+                .nth(1)
+                .and_then(|s| s.split("\n    }\n").next())
+                .expect(f);
+            assert!(body.contains(none) && !body.contains("match"), "{body}");
+        }
     }
 
     #[test]

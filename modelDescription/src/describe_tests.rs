@@ -4,6 +4,7 @@
 use super::*;
 use crate::models::quarter_car::TABLE as QC;
 use crate::models::road_profile::TABLE as ROAD;
+use crate::models::rover_chassis::TABLE as CHASSIS;
 use crate::schema::{self as s, VariableType};
 use std::collections::{HashMap, HashSet};
 
@@ -14,8 +15,8 @@ fn parsed(t: &ModelTable) -> (Described, FmiModelDescription) {
     (d, md)
 }
 
-fn tables() -> [&'static ModelTable; 2] {
-    [&QC, &ROAD]
+fn tables() -> [&'static ModelTable; 3] {
+    [&QC, &ROAD, &CHASSIS]
 }
 
 #[test]

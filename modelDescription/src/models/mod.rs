@@ -2,4 +2,5 @@
 
 pub mod quarter_car;
 pub mod road_profile;
+pub mod rover_chassis;
 pub mod shared;
