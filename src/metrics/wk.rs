@@ -92,6 +92,10 @@ impl WkFilter {
     /// Number of filter states (two per section), -
     pub const ORDER: usize = 8;
 
+    /// Magnitude of the fastest pole pair (the 100 Hz band limit Hl), rad/s: what bounds an
+    /// explicit integrator's step for the filter states.
+    pub const FASTEST_POLE: f64 = 2.0 * PI * 100.0;
+
     /// The ISO 2631-1 Wk filter: f1 = 0.4 Hz, f2 = 100 Hz (both Q = 1/sqrt 2),
     /// f3 = f4 = 12.5 Hz with Q4 = 0.63, f5 = 2.37 Hz, f6 = 3.35 Hz with Q5 = Q6 = 0.91.
     pub fn new() -> Self {
@@ -291,7 +295,7 @@ mod tests {
         }
         // Fastest pole pair is the 100 Hz band limit.
         let fastest = eigs.iter().map(|l| l.norm_sqr().sqrt()).fold(0.0, f64::max);
-        assert!((fastest / (2.0 * PI * 100.0) - 1.0).abs() < 1e-6);
+        assert!((fastest / WkFilter::FASTEST_POLE - 1.0).abs() < 1e-6);
     }
 
     #[test]

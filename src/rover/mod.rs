@@ -18,6 +18,7 @@
 //! step).
 
 pub mod body;
+pub mod chassis;
 pub mod corner;
 
 use crate::error::SimError;

@@ -65,9 +65,6 @@ pub(super) fn linearise(
 /// (its boundary is at 2.78 on the real and 2.83 on the imaginary axis).
 pub const RK4_STABILITY_LIMIT: f64 = 2.5;
 
-/// Fastest pole of the Wk filter (its 100 Hz low-pass), rad/s.
-const WK_FASTEST: f64 = 2.0 * std::f64::consts::PI * 100.0;
-
 /// Refuses parameters whose fastest explicit mode would make RK4 unstable at `h_max`: the
 /// linearised contact (the damper's own mode is integrated exactly and does not count), one
 /// elastic soil node of the hysteretic soil, and the Wk filter. An error names h_max and the
@@ -77,7 +74,7 @@ fn check_stability(params: &Params, k_soil: f64, c_soil: f64) -> Result<(), SimE
     let mut fastest = modal::eigenvalues(&a)
         .map(|e| e.iter().map(|l| l.norm_sqr().sqrt()).fold(0.0, f64::max))
         .unwrap_or(f64::INFINITY)
-        .max(WK_FASTEST);
+        .max(WkFilter::FASTEST_POLE);
     if params.contact_model == ContactModel::SoilHysteretic {
         let node = params.b * params.dx_soil * params.k_e;
         fastest = fastest.max((node / params.m2).sqrt());

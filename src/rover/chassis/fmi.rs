@@ -1,0 +1,246 @@
+//! [`ChassisModel`]: the chassis behind `LunarRoverChassis`'s FMI functions (the generic layer
+//! of the `fmi2` crate, exported by `packaging/fmus/rover_chassis`). Co-Simulation only. The
+//! model holds the parameters and inputs as set and, after initialisation, the run with the
+//! outputs of its current instant, kept only while every one is finite.
+
+use super::ChassisRun;
+use crate::model_description::rover_chassis::{
+    self as md, BOOLEAN_INDEX, GUID, INTEGER_INDEX, Inputs, Outputs, Params, REAL_INDEX,
+    VARIABLE_VRS,
+};
+use fmi2::export::codec::{ByteReader, ByteWriter};
+use fmi2::export::instance::within_declared_bounds;
+use fmi2::export::{Experiment, Interface, Model, ModelInfo};
+use model_description::table::Causality;
+
+/// The run and the outputs of its current instant under the current inputs.
+#[derive(Clone, Debug)]
+struct Run {
+    chassis: ChassisRun,
+    /// The outputs at the run's time, all finite.
+    outputs: Outputs,
+}
+
+/// The chassis behind the FMI functions.
+#[derive(Clone, Debug)]
+pub struct ChassisModel {
+    params: Params,
+    inputs: Inputs,
+    run: Option<Run>,
+}
+
+/// The static description of the chassis for the FMI layer.
+static INFO: ModelInfo = ModelInfo {
+    identifier: md::TABLE.model_identifier,
+    guid: GUID,
+    variables: md::TABLE.variables,
+    vrs: &VARIABLE_VRS,
+    real_index: &REAL_INDEX,
+    integer_index: &INTEGER_INDEX,
+    boolean_index: &BOOLEAN_INDEX,
+    log_categories: md::TABLE.log_categories,
+    state_magic: b"CHASSTAT",
+    model_exchange: None,
+};
+
+impl ChassisModel {
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The run, after initialisation.
+    pub fn run(&self) -> Option<&ChassisRun> {
+        self.run.as_ref().map(|r| &r.chassis)
+    }
+
+    /// The outputs now (before the run: those of the chassis at rest under the current inputs).
+    pub fn outputs(&self) -> Result<Outputs, String> {
+        match &self.run {
+            Some(run) => Ok(run.outputs),
+            None => ChassisRun::start(&self.params, 0.0)
+                .map_err(|e| format!("outputs are not available with the current parameters: {e}"))?
+                .checked_outputs(&self.inputs.forces()),
+        }
+    }
+}
+
+impl Model for ChassisModel {
+    const INFO: &'static ModelInfo = &INFO;
+
+    fn new() -> Self {
+        ChassisModel {
+            params: Params::default(),
+            inputs: Inputs::default(),
+            run: None,
+        }
+    }
+
+    fn initialize(&mut self, start: f64, _interface: Interface) -> Result<String, String> {
+        let chassis = ChassisRun::start(&self.params, start)?;
+        let outputs = chassis.checked_outputs(&self.inputs.forces())?;
+        let c = *chassis.chassis();
+        let p = &self.params;
+        self.run = Some(Run { chassis, outputs });
+        Ok(format!(
+            "initialised at rest: M = {} kg, I_pitch = {} kg.m2, I_roll = {} kg.m2, wheelbase {} m, track {} m, seats at x = {} m, y = +-{} m; force prediction k_coupling = {} N/m, c_coupling = {} N.s/m; RK4 at h_max = {} s (fastest mode {:.4e} 1/s)",
+            p.mass,
+            p.pitch_inertia,
+            p.roll_inertia,
+            p.wheelbase,
+            p.track,
+            p.x_seat,
+            p.y_seat,
+            p.k_coupling,
+            p.c_coupling,
+            p.h_max,
+            c.fastest_rate()
+        ))
+    }
+
+    fn is_running(&self) -> bool {
+        self.run.is_some()
+    }
+
+    fn time(&self) -> Option<f64> {
+        self.run.as_ref().map(|r| r.chassis.time())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        let forces = self.inputs.forces();
+        let run = self.run.as_mut().ok_or("no run (internal error)")?;
+        run.outputs = run.chassis.step(t, h, &forces)?;
+        Ok(())
+    }
+
+    fn get_real(&mut self, index: usize) -> Result<f64, String> {
+        let var = &md::TABLE.variables[index];
+        match var.causality {
+            Causality::Parameter => self.params.real(index),
+            Causality::Input => self.inputs.real(index),
+            _ => self.outputs()?.real(index),
+        }
+        .ok_or_else(|| format!("'{}' is not bound (internal error)", var.name))
+    }
+
+    fn get_integer(&mut self, index: usize) -> Result<i32, String> {
+        Err(format!(
+            "'{}' is not an Integer",
+            md::TABLE.variables[index].name
+        ))
+    }
+
+    fn get_boolean(&mut self, index: usize) -> Result<bool, String> {
+        Err(format!(
+            "'{}' is not a Boolean",
+            md::TABLE.variables[index].name
+        ))
+    }
+
+    fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
+        let var = &md::TABLE.variables[index];
+        match var.causality {
+            Causality::Input => {
+                let mut inputs = self.inputs;
+                inputs.set_real(index, value);
+                inputs.check_declared_ranges().map_err(|e| e.to_string())?;
+                if let Some(run) = &mut self.run {
+                    run.outputs = run.chassis.checked_outputs(&inputs.forces())?;
+                }
+                self.inputs = inputs;
+                Ok(())
+            }
+            Causality::Parameter => {
+                let mut p = self.params;
+                p.set_real(index, value);
+                // Refused only by a rule about this parameter: a rule that also involves
+                // others (a seat beyond a shortened wheelbase) waits for the other values, and
+                // fmi2ExitInitializationMode refuses what still breaks one.
+                match p.validate() {
+                    Err(e) if e.name == var.name => return Err(e.to_string()),
+                    _ => {}
+                }
+                self.params = p;
+                Ok(())
+            }
+            _ => Err(format!("'{}' cannot be set", var.name)),
+        }
+    }
+
+    fn set_integer(&mut self, index: usize, _value: i32) -> Result<(), String> {
+        Err(format!(
+            "'{}' cannot be set",
+            md::TABLE.variables[index].name
+        ))
+    }
+
+    fn set_boolean(&mut self, index: usize, _value: bool) -> Result<(), String> {
+        Err(format!(
+            "'{}' cannot be set",
+            md::TABLE.variables[index].name
+        ))
+    }
+
+    fn save(&self, w: &mut ByteWriter) {
+        for (i, v) in md::TABLE.variables.iter().enumerate() {
+            if v.causality == Causality::Parameter {
+                w.f64(self.params.real(i).unwrap_or(0.0));
+            }
+        }
+        for f in self.inputs.forces() {
+            w.f64(f);
+        }
+        match &self.run {
+            Some(run) => {
+                w.u32(1);
+                run.chassis.save(w);
+            }
+            None => w.u32(0),
+        }
+    }
+
+    fn load(
+        r: &mut ByteReader<'_>,
+        experiment: Experiment,
+        _running: bool,
+    ) -> Result<Self, String> {
+        let mut params = Params::default();
+        for (i, v) in md::TABLE.variables.iter().enumerate() {
+            if v.causality != Causality::Parameter {
+                continue;
+            }
+            let x = r.f64()?;
+            if !x.is_finite() {
+                return Err(format!("parameter {} = {x} is not finite", v.name));
+            }
+            within_declared_bounds(v, x)?;
+            params.set_real(i, x);
+        }
+        let inputs = Inputs {
+            f_fl: r.f64()?,
+            f_fr: r.f64()?,
+            f_rl: r.f64()?,
+            f_rr: r.f64()?,
+        };
+        inputs.check_declared_ranges().map_err(|e| e.to_string())?;
+        let run = match r.u32()? {
+            0 => None,
+            1 => {
+                let mut chassis = ChassisRun::start(&params, experiment.start)?;
+                chassis
+                    .restore(r, experiment)
+                    .map_err(|e| format!("it is no state of this model: {e}"))?;
+                let outputs = chassis
+                    .checked_outputs(&inputs.forces())
+                    .map_err(|e| format!("it is no state of this model: {e}"))?;
+                Some(Run { chassis, outputs })
+            }
+            f => return Err(format!("bad run flag {f}")),
+        };
+        Ok(ChassisModel {
+            params,
+            inputs,
+            run,
+        })
+    }
+}
