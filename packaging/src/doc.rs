@@ -44,6 +44,16 @@ impl DocModel<'static> {
             closing: ROAD_USAGE,
         }
     }
+
+    /// The chassis' page.
+    pub fn rover_chassis() -> DocModel<'static> {
+        DocModel {
+            table: &md::rover_chassis::TABLE,
+            guid: md::rover_chassis::GUID,
+            about: CHASSIS_TEXT,
+            closing: CHASSIS_USAGE,
+        }
+    }
 }
 
 /// The quarter car's closing sections, rendered once.
@@ -305,6 +315,53 @@ res = simulate_fmu("RoadProfile.fmu", start_values={"road_class": 5, "seed": 7},
                    output=["X", "q", "q_rate"])</pre>
 "#;
 
+const CHASSIS_TEXT: &str = r#"<h2>The model</h2>
+<p>The body of a lunar rover of the Apollo LRV class as a rigid body in heave z, pitch &theta; and
+roll &phi;, for the system co-simulation of one chassis FMU and four corner FMUs
+(<code>LunarRoverCorner</code>): its inputs are the suspension forces of the four corners on the
+body at their attachment points, <code>F_FL F_FR F_RL F_RR</code> (N, up), its outputs the height
+and velocity of each attachment point, <code>z_FL v_FL ... z_RR v_RR</code>, which the corners take
+as their suspension's top. Those outputs are states: they depend on no input, so the corners'
+direct feedthrough closes no algebraic loop. Every quantity is a deviation from static
+equilibrium (the corners' static suspension forces carry the weight), and the signs are ISO
+8855's: x forward, y left, z up, pitch positive <b>nose down</b>, roll positive <b>left side
+up</b>; the point (x, y) from the centre of gravity is at z - x&theta; + y&phi;.</p>
+<pre>M z'' = &Sigma; F_i      I_pitch &theta;'' = -&Sigma; x_i F_i      I_roll &phi;'' = &Sigma; y_i F_i
+corners at (&plusmn;wheelbase/2, &plusmn;track/2), seats at (x_seat, &plusmn;y_seat)</pre>
+<p><b>Numbers.</b> The Apollo LRV (NASA, NASM): 650-700 kg loaded with two crew, tools and samples,
+so a sprung mass M = 600 kg without the four wheels; wheelbase 7.5 ft = 2.29 m, track 6 ft =
+1.83 m. The moments of inertia and the seat positions are <b>estimates</b> (no value is
+published): the chassis as a 3.0 m &times; 1.1 m plate of 150 kg, two crew of about 175 kg near
+the middle and 100 kg of payload at the ends give I_pitch = 300 kg&middot;m&sup2; and
+I_roll = 85 kg&middot;m&sup2;; the seats 0.15 m aft of the centre of gravity, 0.33 m to either side.</p>
+<p><b>A communication step</b> from t to t + h is integrated by the classical RK4 at
+ceil(h / <code>h_max</code>) equal sub-steps. Over it the force of corner i is the held input
+corrected by the chassis' own motion since t,
+F_i(&tau;) = F_i + k_coupling (z_i(t) - z_i(&tau;)) + c_coupling (v_i(t) - v_i(&tau;)): a
+linear-implicit prediction of the corner's suspension force (the defaults are the corner's
+suspension, k = 6260 N/m and c = 5753 N&middot;s/m), which keeps the explicit force/displacement
+coupling stable with a light body; with both 0 the forces are held exactly. The accelerations
+<code>a_heave a_pitch a_roll a_seat_L a_seat_R</code> are those of the current input forces, held.</p>
+<p><b>Ride.</b> At each seat the vertical acceleration, its ISO 2631-1 W<sub>k</sub>-weighted value
+<code>a_w</code> (the filter's states integrated with the body), the weighted RMS since the start,
+the VDV and the MTVV (maximum running RMS over <code>rms_window</code>, fed every
+<code>h_max</code>); the RMS and peak pitch and roll. The default run below applies a step force
+F_FL = 10 N under the front left corner from t = 0 to the free body (no corners): the front left
+corner rises fastest, the nose lifts (pitch &lt; 0) and the left side rises (roll &gt; 0).</p>
+"#;
+
+const CHASSIS_USAGE: &str = r#"<h2>Coupling it</h2>
+<p>Connect each corner FMU's suspension force on the body to <code>F_&lt;corner&gt;</code> and
+<code>z_&lt;corner&gt;</code>, <code>v_&lt;corner&gt;</code> back to the corner's attachment inputs
+(corners FL, FR, RL, RR: front left, front right, rear left, rear right). Set
+<code>k_coupling</code> and <code>c_coupling</code> to the corners' suspension stiffness and damping
+(the defaults are the quarter car's Table 1 values), or to 0 to hold the forces over a step. The
+parameters must describe the same vehicle as the corners (in the monolithic rover, each corner carries M/4 of the body statically).</p>
+<pre>from fmpy import simulate_fmu
+res = simulate_fmu("LunarRoverChassis.fmu", start_values={"F_FL": 10.0},
+                   output=["z_FL", "pitch", "roll", "a_seat_L", "a_w_rms_L"])</pre>
+"#;
+
 fn variables_table(o: &mut String, table: &ModelTable) {
     o.push_str("<h2>Variables</h2>\n<table><tr><th>name</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n");
     for v in table.variables {
@@ -444,5 +501,36 @@ mod tests {
         assert!(html.contains("<code>ProfileMethod</code>") && html.contains("q_ext"));
         // Nothing of the quarter car's own sections.
         assert!(!html.contains("Corrections to the paper") && !html.contains("contact_model"));
+    }
+
+    #[test]
+    fn rover_chassis_page_is_its_own() {
+        let html = index_html(
+            &DocModel::rover_chassis(),
+            &DocContext {
+                plot_svg: "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>",
+                summary: &[],
+                max_glibc: "GLIBC_2.14",
+                reference_files: None,
+                model_exchange: None,
+            },
+        );
+        let table = &md::rover_chassis::TABLE;
+        for v in table.variables {
+            assert!(
+                html.contains(&format!("<tr><td><code>{}</code></td>", esc(v.name))),
+                "variable {} missing",
+                v.name
+            );
+        }
+        assert!(html.contains("<h1>LunarRoverChassis</h1>"));
+        assert!(html.contains(md::rover_chassis::GUID));
+        assert!(html.contains("binaries/linux64/LunarRoverChassis.so"));
+        assert!(
+            html.contains("FMI 2.0 Co-Simulation,"),
+            "Co-Simulation only"
+        );
+        assert!(html.contains("<b>estimates</b>") && html.contains("7.5 ft = 2.29 m"));
+        assert!(!html.contains("Corrections to the paper") && !html.contains("q_ext"));
     }
 }

@@ -1,13 +1,14 @@
-//! `packaging`: builds the workspace's FMUs, LunarRoverQuarterCar and RoadProfile (`build`, the
-//! default), and runs the quarter car through an FMI 2.0 importer exactly as a master would
-//! (`run`).
+//! `packaging`: builds the workspace's FMUs, LunarRoverQuarterCar, RoadProfile and
+//! LunarRoverChassis (`build`, the default), and runs the quarter car through an FMI 2.0
+//! importer exactly as a master would (`run`).
 //!
 //! ```text
-//! cargo run -p packaging                      # build target/fmu/{LunarRoverQuarterCar,RoadProfile}.fmu
+//! cargo run -p packaging                      # build target/fmu/{LunarRoverQuarterCar,RoadProfile,LunarRoverChassis}.fmu
 //! cargo run -p packaging -- run [--stop S] [--step H] [--out DIR] [--set name=value]...
 //! cargo run -p packaging -- build --host-glibc # against the host's glibc (not portable)
 //! ```
 
+mod chassis_fmu;
 mod crosscheck;
 mod doc;
 mod elf;
@@ -94,9 +95,10 @@ const USAGE: &str = "usage: packaging [build] [--host-glibc]
 build  build the release libraries portable to glibc 2.17 (cargo-zigbuild and zig, installed
        on first use into <target>/tools/zigbuild), check their dependencies, symbol versions
        and exports, write <target>/fmu/LunarRoverQuarterCar.fmu (model description, binary,
-       documentation), its cross-check tree and <target>/fmu/RoadProfile.fmu (the road as an
-       FMU of its own); --host-glibc (or LUNAR_FMU_HOST_GLIBC=1) builds with plain cargo
-       against the host's glibc instead (quick, not portable)
+       documentation), its cross-check tree, <target>/fmu/RoadProfile.fmu (the road as an
+       FMU of its own) and <target>/fmu/LunarRoverChassis.fmu (the rover's body); --host-glibc
+       (or LUNAR_FMU_HOST_GLIBC=1) builds with plain cargo against the host's glibc instead
+       (quick, not portable)
 run    build, unzip the FMU, run it through the FMI 2.0 importer (DefaultExperiment unless
        --stop/--step), write DIR/default_run.csv and DIR/default_run.svg (DIR = <workspace>/out)
        and print the ride summary; --set takes any Real/Integer/Enumeration parameter or input
@@ -166,6 +168,8 @@ struct Built {
     fmu: PathBuf,
     /// The road profile.
     road_fmu: PathBuf,
+    /// The chassis.
+    chassis_fmu: PathBuf,
 }
 
 /// `build` from the command line: the build kind from `--host-glibc` and the environment.
@@ -424,7 +428,12 @@ fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
     )?;
     println!("cross-check files: {}", tree.display());
     let road_fmu = road_fmu::build(paths, kind)?;
-    Ok(Built { fmu, road_fmu })
+    let chassis_fmu = chassis_fmu::build(paths, kind)?;
+    Ok(Built {
+        fmu,
+        road_fmu,
+        chassis_fmu,
+    })
 }
 
 /// Removes a directory tree when dropped.
@@ -547,6 +556,7 @@ fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     }
     println!("fmu: {}", built.fmu.display());
     println!("fmu: {}", built.road_fmu.display());
+    println!("fmu: {}", built.chassis_fmu.display());
     println!("csv: {}", csv_path.display());
     println!("svg: {}", svg_path.display());
     Ok(())
