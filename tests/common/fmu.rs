@@ -21,9 +21,13 @@ static UNPACKED: OnceLock<Result<Unpacked, String>> = OnceLock::new();
 static LIBRARY: OnceLock<FmuLibrary> = OnceLock::new();
 static ROAD: OnceLock<Result<Unpacked, String>> = OnceLock::new();
 static ROAD_LIBRARY: OnceLock<FmuLibrary> = OnceLock::new();
+static CHASSIS: OnceLock<Result<Unpacked, String>> = OnceLock::new();
+static CHASSIS_LIBRARY: OnceLock<FmuLibrary> = OnceLock::new();
 
 /// Model identifier of the workspace's second FMU (packaging builds it with the quarter car).
 pub const ROAD_PROFILE: &str = "RoadProfile";
+/// Model identifier of the rover's chassis FMU (packaging builds it with the quarter car).
+pub const ROVER_CHASSIS: &str = "LunarRoverChassis";
 
 /// The cargo target directory (parent of `CARGO_TARGET_TMPDIR`).
 pub fn target_dir() -> PathBuf {
@@ -83,6 +87,43 @@ pub fn road_profile_dir() -> &'static Path {
         let fmu = built.fmu.with_file_name(format!("{ROAD_PROFILE}.fmu"));
         let dir = built.dir.with_file_name(format!(
             "{}-{ROAD_PROFILE}",
+            built
+                .dir
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        ));
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir)
+                .map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
+        }
+        unzip(&fmu, &dir)?;
+        Ok(Unpacked { fmu, dir })
+    });
+    match u {
+        Ok(u) => &u.dir,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// The importer's library handle of the unpacked `LunarRoverChassis.fmu` (built with the
+/// quarter car on first use, loaded once).
+pub fn load_chassis() -> &'static FmuLibrary {
+    CHASSIS_LIBRARY.get_or_init(|| {
+        let so = chassis_dir()
+            .join("binaries")
+            .join("linux64")
+            .join(format!("{ROVER_CHASSIS}.so"));
+        FmuLibrary::load(&so).unwrap_or_else(|e| panic!("cannot load {}: {e}", so.display()))
+    })
+}
+
+/// Directory holding the unpacked `LunarRoverChassis.fmu` of this test binary.
+pub fn chassis_dir() -> &'static Path {
+    let u = CHASSIS.get_or_init(|| {
+        let built = unpacked();
+        let fmu = built.fmu.with_file_name(format!("{ROVER_CHASSIS}.fmu"));
+        let dir = built.dir.with_file_name(format!(
+            "{}-{ROVER_CHASSIS}",
             built
                 .dir
                 .file_name()
