@@ -9,7 +9,10 @@
 
 mod common;
 
-use common::fmu::{fmu_path, load, load_road_profile, resource_uri, road_profile_dir, zip_entry};
+use common::fmu::{
+    chassis_dir, fmu_path, load, load_chassis, load_road_profile, resource_uri, road_profile_dir,
+    zip_entry,
+};
 use fmi2_importer::{FmuLibrary, Instance, LogRecord, Status};
 use model_description::schema::{
     Causality, FmiModelDescription, ScalarVariable, SimpleTypeKind, Variability, VariableType,
@@ -37,6 +40,17 @@ fn road_profile() -> Fmu {
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     Fmu {
         lib: load_road_profile(),
+        md: FmiModelDescription::from_xml(&xml).expect("parses"),
+        resources: format!("file://{}/resources", dir.display()),
+    }
+}
+
+fn rover_chassis() -> Fmu {
+    let dir = chassis_dir();
+    let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    Fmu {
+        lib: load_chassis(),
         md: FmiModelDescription::from_xml(&xml).expect("parses"),
         resources: format!("file://{}/resources", dir.display()),
     }
@@ -151,8 +165,14 @@ fn running(fmu: &Fmu, name: &str) -> Instance<'static> {
 
 /// Settings that let a declared end be reached where a rule beyond the declared range ties it
 /// to another parameter at its default: the soil grid may be at most a quarter of the wheel
-/// radius, so its declared maximum (a quarter of the largest radius) needs the largest wheel.
-const COMPANIONS: &[(&str, &[(&str, f64)])] = &[("dx_soil", &[("r", 5.0)])];
+/// radius, so its declared maximum (a quarter of the largest radius) needs the largest wheel;
+/// the chassis' seats must be on its plan, so their declared ends need the longest and widest
+/// body.
+const COMPANIONS: &[(&str, &[(&str, f64)])] = &[
+    ("dx_soil", &[("r", 5.0)]),
+    ("x_seat", &[("wheelbase", 20.0)]),
+    ("y_seat", &[("track", 20.0)]),
+];
 
 /// The companions of `name`, as (value reference, value).
 fn companions(md: &FmiModelDescription, name: &str) -> Vec<(u32, f64)> {
@@ -286,6 +306,19 @@ fn the_road_profile_enforces_exactly_its_declared_ranges() {
         bad.join("\n")
     );
     assert!(checks > 20, "only {checks} checks");
+}
+
+#[test]
+fn the_chassis_enforces_exactly_its_declared_ranges() {
+    let fmu = rover_chassis();
+    let (bad, checks) = walk(&fmu);
+    assert!(
+        bad.is_empty(),
+        "{} of {checks} checks failed:\n{}",
+        bad.len(),
+        bad.join("\n")
+    );
+    assert!(checks > 60, "only {checks} checks");
 }
 
 #[test]

@@ -219,11 +219,6 @@ fn parameters_are_refused_with_their_name_value_and_range() {
             1.5,
             "x_seat = 1.5 is out of range (allowed: |x_seat| <= wheelbase/2 = 1.145 m",
         ),
-        (
-            vr::h_max,
-            0.005,
-            "h_max = 0.005 is out of range (allowed: h_max <= 3.979e-3 s",
-        ),
     ] {
         assert_eq!(c.set_real(&[v], &[x]), Status::Error, "{want}");
         let e = error_text(&c);
@@ -247,6 +242,18 @@ fn parameters_are_refused_with_their_name_value_and_range() {
     assert!(e.contains("x_seat = -0.15 is out of range"), "{e}");
     let s = c.set_real(&[vr::x_seat], &[0.05]);
     expect_ok(&c, s, "the seat on the short body");
+    // RK4's stability, at the initialisation (every declared h_max can be set): the largest
+    // step that works.
+    let s = c.set_real(&[vr::h_max], &[0.005]);
+    expect_ok(&c, s, "h_max within its declared range");
+    assert_eq!(c.exit_initialization_mode(), Status::Error);
+    let e = error_text(&c);
+    assert!(
+        e.contains("h_max = 0.005 is out of range (allowed: h_max <= 3.979e-3 s"),
+        "{e}"
+    );
+    let s = c.set_real(&[vr::h_max], &[2e-3]);
+    expect_ok(&c, s, "a stable h_max");
     let s = c.exit_initialization_mode();
     expect_ok(&c, s, "fmi2ExitInitializationMode");
     // Fixed parameters cannot change once running.

@@ -43,8 +43,9 @@
 //!
 //! **Guarantees.** Parameters are checked with messages naming the parameter, its value and
 //! the allowed range (beyond the declared ranges: the seats on the body's plan, the running-RMS
-//! buffer's size, RK4's stability at `h_max`). A step whose state or outputs would not be finite
-//! is refused with the first offending quantity and leaves the run as it was.
+//! buffer's size, and at the start of the run RK4's stability at `h_max`). A step whose state
+//! or outputs would not be finite is refused with the first offending quantity and leaves the
+//! run as it was.
 
 pub mod fmi;
 pub mod saved;
@@ -130,10 +131,12 @@ impl Params {
         [(self.x_seat, self.y_seat), (self.x_seat, -self.y_seat)]
     }
 
-    /// Checks every parameter: the declared ranges, the body ([`Body::validate`]), the seats on
-    /// the body's plan (`|x_seat| <= wheelbase/2`, `y_seat <= track/2`), the running-RMS buffer
-    /// (`rms_window / h_max` samples at most [`MAX_SAMPLES`]) and RK4's stability at `h_max`
-    /// ([`fastest_rate`]). The error names the parameter, its value and the allowed range.
+    /// Checks every parameter as it is set: the declared ranges, the body
+    /// ([`Body::validate`]), the seats on the body's plan (`|x_seat| <= wheelbase/2`,
+    /// `y_seat <= track/2`) and the running-RMS buffer (`rms_window / h_max` samples at most
+    /// [`MAX_SAMPLES`]). The error names the parameter, its value and the allowed range. The
+    /// run also needs [`Params::check_stability`] (checked at its start, as the quarter car
+    /// does, so that every declared value of `h_max` can be set).
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_declared_ranges()?;
         self.body().validate()?;
@@ -164,6 +167,13 @@ impl Params {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// Checks that RK4 is stable at `h_max` for these parameters (their fastest mode,
+    /// [`fastest_rate`], times `h_max` at most [`RK4_STABILITY_LIMIT`]); the error names
+    /// `h_max` and the largest step that works.
+    pub fn check_stability(&self) -> Result<(), ParamError> {
         let fastest = fastest_rate(&self.body(), self.k_coupling, self.c_coupling);
         if fastest.is_nan() || fastest * self.h_max > RK4_STABILITY_LIMIT {
             return Err(ParamError::new(
@@ -237,9 +247,10 @@ pub struct Chassis {
 }
 
 impl Chassis {
-    /// The chassis of `params` (validated).
+    /// The chassis of `params` (validated, RK4 stable at their `h_max`).
     pub fn new(params: &Params) -> Result<Chassis, ParamError> {
         params.validate()?;
+        params.check_stability()?;
         Ok(Chassis {
             body: params.body(),
             seats: params.seats(),

@@ -572,7 +572,7 @@ fn a_step_that_would_not_be_finite_is_refused_and_changes_nothing() {
 
 #[test]
 fn parameters_are_refused_with_name_value_and_range() {
-    let cases: [(&str, f64, &str); 6] = [
+    let cases: [(&str, f64, &str); 5] = [
         (
             "x_seat",
             1.2,
@@ -582,11 +582,6 @@ fn parameters_are_refused_with_name_value_and_range() {
             "y_seat",
             1.0,
             "y_seat = 1 is out of range (allowed: 0 <= y_seat <= track/2 = 0.915 m",
-        ),
-        (
-            "h_max",
-            0.005,
-            "h_max = 0.005 is out of range (allowed: h_max <= 3.979e-3 s",
         ),
         (
             "I_roll",
@@ -615,16 +610,30 @@ fn parameters_are_refused_with_name_value_and_range() {
         assert!(e.to_string().starts_with(want), "{e}");
         assert!(ChassisRun::start(&p, 0.0).unwrap_err().starts_with(want));
     }
-    // A stiff, light body needs a smaller step: the message gives the largest that works.
-    let p = Params {
-        roll_inertia: 0.1,
-        ..Params::default()
-    };
-    let e = p.validate().unwrap_err().to_string();
-    assert!(
-        e.starts_with("h_max = 0.0001 is out of range (allowed: h_max <= "),
-        "{e}"
-    );
+    // RK4's stability, at the start of the run: every declared h_max can be set, and a step
+    // too long for the Wk filter's 100 Hz pole, or for a stiff, light body, is refused with
+    // the largest that works.
+    for (p, want) in [
+        (
+            Params {
+                h_max: 0.005,
+                ..Params::default()
+            },
+            "h_max = 0.005 is out of range (allowed: h_max <= 3.979e-3 s",
+        ),
+        (
+            Params {
+                roll_inertia: 0.1,
+                ..Params::default()
+            },
+            "h_max = 0.0001 is out of range (allowed: h_max <= 1.298e-5 s",
+        ),
+    ] {
+        p.validate().expect("settable");
+        let e = p.check_stability().unwrap_err().to_string();
+        assert!(e.starts_with(want), "{e}");
+        assert!(ChassisRun::start(&p, 0.0).unwrap_err().starts_with(want));
+    }
     // Through the model: refused where the rule is the parameter's own, deferred to the
     // initialisation where it involves another one (a wheelbase too short for the seats).
     let mut m = ChassisModel::new();
@@ -639,6 +648,11 @@ fn parameters_are_refused_with_name_value_and_range() {
     assert!(e.contains("x_seat = -0.15 is out of range"), "{e}");
     assert!(!m.is_running());
     m.set_real(index("x_seat"), 0.0).expect("on the short body");
+    m.set_real(index("h_max"), 0.01)
+        .expect("the declared maximum");
+    let e = m.initialize(0.0, Interface::CoSimulation).unwrap_err();
+    assert!(e.starts_with("h_max = 0.01 is out of range"), "{e}");
+    m.set_real(index("h_max"), 1e-3).expect("a stable step");
     m.initialize(0.0, Interface::CoSimulation)
         .expect("initialises");
 }
