@@ -4,7 +4,8 @@
 //!
 //! [`quarter_car`] is `LunarRoverQuarterCar`; the items at the top of this module are its, for
 //! the FMI layer and the tests. [`road_profile`] is `RoadProfile`, the road as an FMU of its own;
-//! [`rover_corner`] is `LunarRoverCorner`, one corner of the rover for system co-simulation.
+//! [`rover_corner`] is `LunarRoverCorner`, one corner of the rover for system co-simulation, and
+//! [`rover_chassis`] is `LunarRoverChassis`, the rover's body.
 //! [`enums`] holds the enumeration types of every table.
 
 /// `LunarRoverQuarterCar`: the generated bindings of its table.
@@ -38,6 +39,15 @@ pub mod rover_corner {
     /// The table the bindings were generated from.
     pub const TABLE: model_description::table::ModelTable =
         model_description::models::rover_corner::TABLE;
+}
+
+/// `LunarRoverChassis`: the generated bindings of its table.
+pub mod rover_chassis {
+    include!(concat!(env!("OUT_DIR"), "/rover_chassis.rs"));
+
+    /// The table the bindings were generated from.
+    pub const TABLE: model_description::table::ModelTable =
+        model_description::models::rover_chassis::TABLE;
 }
 
 /// The enumeration types of the tables, generated once each.

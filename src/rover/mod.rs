@@ -18,6 +18,7 @@
 //! step).
 
 pub mod body;
+pub mod chassis;
 pub mod corner;
 pub mod corner_model;
 pub mod corner_run;
