@@ -6,7 +6,8 @@
 //! The SSD is written for the masters that read it: ecos (ecospy) matches the element names
 //! with their literal prefixes `ssd:`, `ssc:`, `ssv:`, wants `version="1.0"`, flat components
 //! under `ssd:Elements`, and applies an inline `ssv:ParameterSet` only when its `init` names the
-//! set; it sets no Enumeration, so only Real and Integer parameters are bound. fmpy's
+//! set; it sets no Enumeration (an Enumeration bound as `ssv:Integer` is accepted here, for the
+//! masters that set it with fmi2SetInteger, but ecos refuses it). fmpy's
 //! `simulate_ssp` validates the SSD against the SSP 1.0 schemas and takes the parameters as an
 //! argument (`component.variable`, matched by the component-name prefix: no component name may
 //! be the prefix of another, checked here).
@@ -33,8 +34,9 @@ pub struct Component {
     pub name: String,
     /// The FMU's modelIdentifier (its file is `<identifier>.fmu`).
     pub identifier: &'static str,
-    /// Parameter values, applied before initialisation.
-    pub parameters: Vec<(String, ParamValue)>,
+    /// Named parameter sets (an `ssv:ParameterSet` each; a master applies one, before
+    /// initialisation): set name and (parameter, value).
+    pub parameter_sets: Vec<(String, Vec<(String, ParamValue)>)>,
     /// Outputs declared as SSD connectors beyond the connected ones (what a master records).
     pub recorded: Vec<String>,
 }
@@ -57,8 +59,6 @@ pub struct System {
     pub components: Vec<Component>,
     /// The connections.
     pub connections: Vec<Connection>,
-    /// Name of the SSD's parameter set (ecos applies it when `init` names it).
-    pub parameter_set: String,
     /// DefaultExperiment start and stop time, s.
     pub experiment: (f64, f64),
 }
@@ -90,7 +90,7 @@ impl System {
                 }
             }
             let d = description(descriptions, a.identifier)?;
-            for (name, value) in &a.parameters {
+            for (name, value) in a.parameter_sets.iter().flat_map(|(_, p)| p) {
                 let (_, v) = d
                     .variable(name)
                     .ok_or_else(|| format!("{}: no variable {name}", a.name))?;
@@ -99,6 +99,7 @@ impl System {
                         (&v.value, value),
                         (VariableType::Real(_), ParamValue::Real(_))
                             | (VariableType::Integer(_), ParamValue::Integer(_))
+                            | (VariableType::Enumeration(_), ParamValue::Integer(_))
                     );
                 if !ok {
                     return Err(format!(
@@ -130,6 +131,16 @@ impl System {
             }
         }
         Ok(())
+    }
+
+    /// The values of parameter set `set` of component `component` (empty if it has none).
+    pub fn parameters(&self, component: &Component, set: &str) -> Vec<(String, ParamValue)> {
+        component
+            .parameter_sets
+            .iter()
+            .filter(|(name, _)| name == set)
+            .flat_map(|(_, p)| p.clone())
+            .collect()
     }
 
     /// The component named `name`.
@@ -222,32 +233,36 @@ impl System {
                 );
             }
             let _ = writeln!(o, "        </ssd:Connectors>");
-            if !c.parameters.is_empty() {
-                let _ = writeln!(
-                    o,
-                    "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>"
-                );
-                let _ = writeln!(
-                    o,
-                    r#"              <ssv:ParameterSet version="1.0" name="{}">"#,
-                    e(&self.parameter_set)
-                );
-                let _ = writeln!(o, "                <ssv:Parameters>");
-                for (name, value) in &c.parameters {
-                    let v = match value {
-                        ParamValue::Real(x) => format!(r#"<ssv:Real value="{x:?}"/>"#),
-                        ParamValue::Integer(i) => format!(r#"<ssv:Integer value="{i}"/>"#),
-                    };
+            if !c.parameter_sets.is_empty() {
+                let _ = writeln!(o, "        <ssd:ParameterBindings>");
+                for (set, parameters) in &c.parameter_sets {
                     let _ = writeln!(
                         o,
-                        r#"                  <ssv:Parameter name="{}">{v}</ssv:Parameter>"#,
-                        e(name)
+                        "          <ssd:ParameterBinding>\n            <ssd:ParameterValues>"
+                    );
+                    let _ = writeln!(
+                        o,
+                        r#"              <ssv:ParameterSet version="1.0" name="{}">"#,
+                        e(set)
+                    );
+                    let _ = writeln!(o, "                <ssv:Parameters>");
+                    for (name, value) in parameters {
+                        let v = match value {
+                            ParamValue::Real(x) => format!(r#"<ssv:Real value="{x:?}"/>"#),
+                            ParamValue::Integer(i) => format!(r#"<ssv:Integer value="{i}"/>"#),
+                        };
+                        let _ = writeln!(
+                            o,
+                            r#"                  <ssv:Parameter name="{}">{v}</ssv:Parameter>"#,
+                            e(name)
+                        );
+                    }
+                    let _ = writeln!(
+                        o,
+                        "                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>"
                     );
                 }
-                let _ = writeln!(
-                    o,
-                    "                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>"
-                );
+                let _ = writeln!(o, "        </ssd:ParameterBindings>");
             }
             let _ = writeln!(o, "      </ssd:Component>");
         }

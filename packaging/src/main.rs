@@ -19,6 +19,7 @@ mod me_sim;
 mod portable;
 mod report;
 mod road_fmu;
+mod rover_system;
 mod sim;
 mod svg;
 mod unpack;
@@ -93,6 +94,7 @@ struct RunOptions {
 
 const USAGE: &str = "usage: packaging [build] [--host-glibc]
        packaging run [--stop SECONDS] [--step SECONDS] [--out DIR] [--set name=value]... [--host-glibc]
+       packaging rover [--stop SECONDS] [--out DIR] [--host-glibc]
 
 build  build the release libraries portable to glibc 2.17 (cargo-zigbuild and zig, installed
        on first use into <target>/tools/zigbuild), check their dependencies, symbol versions
@@ -104,7 +106,11 @@ build  build the release libraries portable to glibc 2.17 (cargo-zigbuild and zi
 run    build, unzip the FMU, run it through the FMI 2.0 importer (DefaultExperiment unless
        --stop/--step), write DIR/default_run.csv and DIR/default_run.svg (DIR = <workspace>/out)
        and print the ride summary; --set takes any Real/Integer/Enumeration parameter or input
-       (enumerations by item name or value), e.g. --set contact_model=rigid --set k=9000";
+       (enumerations by item name or value), e.g. --set contact_model=rigid --set k=9000
+rover  build, then run LunarRover.ssp (the chassis and four corners) through the Jacobi master
+       and the monolithic rover of the same vehicle to SECONDS (default 10): print their
+       agreement at communication steps of 10 to 1 ms and the speed of both, write
+       DIR/LunarRover.csv and DIR/LunarRover.svg (DIR = <workspace>/out)";
 
 fn parse_f64(flag: &str, v: Option<String>) -> Result<f64, String> {
     let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
@@ -146,6 +152,9 @@ fn main() -> ExitCode {
             )),
         },
         Some("run") => parse_run(args).and_then(|o| Paths::discover().and_then(|p| run(&p, &o))),
+        Some("rover") => {
+            parse_run(args).and_then(|o| Paths::discover().and_then(|p| rover(&p, &o)))
+        }
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
@@ -434,6 +443,7 @@ fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
     let road_fmu = component_fmu::build(paths, kind, &road_fmu::component())?;
     let corner_fmu = component_fmu::build(paths, kind, &corner_fmu::component())?;
     let chassis_fmu = chassis_fmu::build(paths, kind)?;
+    rover_system::build(paths, &chassis_fmu, &corner_fmu)?;
     Ok(Built {
         fmu,
         road_fmu,
@@ -452,6 +462,27 @@ impl Drop for TempDir {
 }
 
 /// `run`: build, unzip, load as an importer would, simulate, write CSV and SVG, print summary.
+/// `rover`: builds, then runs the rover system against the monolithic rover.
+fn rover(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
+    if opts.step.is_some() || !opts.settings.is_empty() {
+        return Err(format!(
+            "rover takes --stop, --out and --host-glibc only\n{USAGE}"
+        ));
+    }
+    let built = build(paths, portable::kind_from_env(opts.host_glibc)?)?;
+    let out = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| paths.workspace.join("out"));
+    rover_system::rover_cmd(
+        paths,
+        &built.chassis_fmu,
+        &built.corner_fmu,
+        opts.stop.unwrap_or(10.0),
+        &out,
+    )
+}
+
 fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     let built = build(paths, portable::kind_from_env(opts.host_glibc)?)?;
     let tmp = TempDir(std::env::temp_dir().join(format!("lunar_rover_fmu_{}", std::process::id())));

@@ -51,3 +51,19 @@ pub fn entry_names(fmu: &Path) -> Result<Vec<String>, String> {
         .map(|n| String::from_utf8_lossy(n).into_owned())
         .collect())
 }
+
+/// The bytes of entry `name` of the ZIP archive `fmu`.
+pub fn read_entry(fmu: &Path, name: &str) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let file = File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let mut archive = zip::ZipArchive::new(file)
+        .map_err(|e| format!("{} is not a ZIP archive: {e}", fmu.display()))?;
+    let mut entry = archive
+        .by_name(name)
+        .map_err(|e| format!("{}: no entry {name}: {e}", fmu.display()))?;
+    let mut bytes = Vec::new();
+    entry
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("{}: cannot read {name}: {e}", fmu.display()))?;
+    Ok(bytes)
+}

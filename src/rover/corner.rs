@@ -70,26 +70,34 @@ pub struct Corner {
     static_height: f64,
     /// The static sinkage (the rigid contact's static penetration), m.
     static_sinkage: f64,
+    /// The external road height it was set up on, m.
+    start_q_ext: f64,
 }
 
 impl Corner {
     /// The corner of `params` (the quarter car's; `m1` is the corner's static share of the
     /// sprung mass, `x_start` the vehicle's start position) at `x_offset` m from the
-    /// vehicle's reference point on `track`, set up at its static equilibrium. The hysteretic
-    /// soil and the roads in time are refused: the first keeps a node memory per wheel that
-    /// the rover's corners would not share, the second draws white noise per time step.
-    pub fn new(params: &Params, x_offset: f64, track: Track) -> Result<Corner, SimError> {
+    /// vehicle's reference point on `track`, set up at its static equilibrium (on the external
+    /// road height `q_ext` m with road method `External`). The hysteretic soil and the time
+    /// filter road are refused: the first keeps a node memory per wheel that the rover's
+    /// corners would not share, the second draws white noise per time step.
+    pub fn new(
+        params: &Params,
+        x_offset: f64,
+        track: Track,
+        q_ext: f64,
+    ) -> Result<Corner, SimError> {
         params.validate()?;
         if params.contact_model == ContactModel::SoilHysteretic
-            || matches!(
-                params.road_method,
-                RoadMethod::TimeFilter | RoadMethod::External
-            )
+            || params.road_method == RoadMethod::TimeFilter
         {
             return Err(SimError::Unsupported(
-                "a rover corner provides the rigid and soil contacts on the ar1 and harmonic roads"
+                "a rover corner provides the rigid and soil contacts on the ar1, harmonic and external roads"
                     .into(),
             ));
+        }
+        if !q_ext.is_finite() {
+            return Err(SimError::Step(format!("q_ext = {q_ext} (allowed: finite)")));
         }
         if !x_offset.is_finite() {
             return Err(SimError::Step(format!(
@@ -103,7 +111,7 @@ impl Corner {
         let rigid = params.contact_model == ContactModel::Rigid;
         let mut corner = Corner {
             contact: Contact::new(&params),
-            terrain: Terrain::new(&params, 0.0, rigid),
+            terrain: Terrain::new(&params, q_ext, rigid),
             grid: TimeGrid {
                 t0: 0.0,
                 h: params.h_max,
@@ -111,6 +119,7 @@ impl Corner {
             x_offset,
             static_height: 0.0,
             static_sinkage: 0.0,
+            start_q_ext: q_ext,
             params,
         };
         (corner.static_height, corner.static_sinkage) = corner.settle()?;
@@ -165,6 +174,11 @@ impl Corner {
         self.static_sinkage
     }
 
+    /// The external road height the corner was set up on (road method `External`), m.
+    pub fn start_road_input(&self) -> f64 {
+        self.start_q_ext
+    }
+
     /// The wheel's static contact load `(m1 + m2)*g`, N.
     pub fn static_load(&self) -> f64 {
         (self.params.m1 + self.params.m2) * self.params.g
@@ -217,6 +231,12 @@ impl Corner {
             suspension,
             contact,
         }
+    }
+
+    /// Sets the external road height (road method `External`; ignored otherwise), m, held
+    /// until the next call.
+    pub fn set_road_input(&mut self, q_ext: f64) {
+        self.terrain.set_external(q_ext);
     }
 
     /// The road height under the wheel at the vehicle position `x`, m.

@@ -8,11 +8,12 @@ use super::corner::{Corner, Track};
 use super::corner_run::{CornerInputs, CornerRun, STATES};
 use crate::codec::{ByteReader, ByteWriter};
 use crate::error::{ParamError, SimError};
-use crate::model_description::enums::ContactModel;
+use crate::model_description::enums::{ContactModel, CornerRoadMethod};
 use crate::model_description::rover_corner::{
     self as md, BOOLEAN_INDEX, Calculated, GUID, INTEGER_INDEX, Inputs, Outputs, Params,
     REAL_INDEX, VARIABLE_VRS,
 };
+use crate::params::RoadMethod;
 use crate::params::V_LIMIT;
 use fmi2::export::instance::within_declared_bounds;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
@@ -44,7 +45,11 @@ impl Params {
             c_s: self.c_s,
             kt: self.kt,
             zeta_t: self.zeta_t,
-            road_method: self.road_method.into(),
+            road_method: match self.road_method {
+                CornerRoadMethod::Ar1 => RoadMethod::Ar1,
+                CornerRoadMethod::Harmonic => RoadMethod::Harmonic,
+                CornerRoadMethod::External => RoadMethod::External,
+            },
             road_class: self.road_class,
             seed: self.seed,
             x_start: self.x_start,
@@ -85,11 +90,12 @@ impl Params {
         self.quarter_car().validate()
     }
 
-    /// The corner of these parameters, set up at its static equilibrium.
-    pub fn corner(&self) -> Result<Corner, SimError> {
+    /// The corner of these parameters, set up at its static equilibrium on the external road
+    /// height `q_ext` m (road method external).
+    pub fn corner(&self, q_ext: f64) -> Result<Corner, SimError> {
         self.validate()?;
         let track = self.wheel_track()?;
-        Corner::new(&self.quarter_car(), self.x_offset, track)
+        Corner::new(&self.quarter_car(), self.x_offset, track, q_ext)
     }
 }
 
@@ -121,6 +127,7 @@ fn run_inputs(i: &Inputs) -> CornerInputs {
         z_a: i.z_a,
         v_a: i.v_a,
         v: i.v,
+        q_ext: i.q_ext,
         s: i.s,
     }
 }
@@ -178,7 +185,7 @@ impl CornerModel {
     fn trial_run(&self) -> Result<CornerRun, String> {
         let corner = self
             .params
-            .corner()
+            .corner(self.inputs.q_ext)
             .map_err(|e| format!("values are not available with the current parameters: {e}"))?;
         CornerRun::start(corner, 0.0).map_err(|e| e.to_string())
     }
@@ -217,7 +224,10 @@ impl Model for CornerModel {
     }
 
     fn initialize(&mut self, start: f64, _interface: Interface) -> Result<String, String> {
-        let corner = self.params.corner().map_err(|e| e.to_string())?;
+        let corner = self
+            .params
+            .corner(self.inputs.q_ext)
+            .map_err(|e| e.to_string())?;
         let mut run = CornerRun::start(corner, start).map_err(|e| e.to_string())?;
         outputs_of(&mut run, &self.inputs)?;
         let c = calculated_of(run.corner());
@@ -343,12 +353,13 @@ impl Model for CornerModel {
             }
         }
         let i = &self.inputs;
-        for v in [i.z_a, i.v_a, i.v, i.s] {
+        for v in [i.z_a, i.v_a, i.v, i.q_ext, i.s] {
             w.f64(v);
         }
         match &self.run {
             Some(run) => {
                 w.u32(1);
+                w.f64(run.corner().start_road_input());
                 w.f64(run.time());
                 for v in run.state() {
                     w.f64(*v);
@@ -392,6 +403,7 @@ impl Model for CornerModel {
             z_a: r.f64()?,
             v_a: r.f64()?,
             v: r.f64()?,
+            q_ext: r.f64()?,
             s: r.f64()?,
         };
         inputs.check_declared_ranges().map_err(|e| e.to_string())?;
@@ -403,13 +415,24 @@ impl Model for CornerModel {
         match r.u32()? {
             0 => {}
             1 => {
+                let start_q_ext = r.f64()?;
                 let t = r.f64()?;
                 let mut x = [0.0; STATES];
                 for v in &mut x {
                     *v = r.f64()?;
                 }
                 let peaks = (r.f64()?, r.f64()?);
-                let corner = model.params.corner().map_err(|e| e.to_string())?;
+                let q_ext = md::TABLE
+                    .variables
+                    .iter()
+                    .find(|v| v.name == "q_ext")
+                    .ok_or("no input q_ext (internal error)")?;
+                within_declared_bounds(q_ext, start_q_ext)
+                    .map_err(|e| format!("the start's road height: {e}"))?;
+                let corner = model
+                    .params
+                    .corner(start_q_ext)
+                    .map_err(|e| e.to_string())?;
                 // The distance a run can have reached: a master cannot make the corner
                 // generate road without bound.
                 let elapsed = t - experiment.start;

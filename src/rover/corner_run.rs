@@ -38,6 +38,8 @@ pub struct CornerInputs {
     pub v_a: f64,
     /// Forward speed, m/s.
     pub v: f64,
+    /// External road height (road method external), m.
+    pub q_ext: f64,
     /// Wheel slip.
     pub s: f64,
 }
@@ -196,6 +198,7 @@ impl CornerRun {
 
     /// The corner's quantities now under the inputs `u`.
     pub fn instant(&mut self, u: &CornerInputs) -> CornerInstant {
+        self.corner.set_road_input(u.q_ext);
         let x = self.x;
         let mut dx = [0.0; STATES];
         self.derivatives(self.t, &x, u, &mut dx)
@@ -216,6 +219,7 @@ impl CornerRun {
         let n = n as u64;
         let sub = h / n as f64;
         let mut trial = self.clone();
+        trial.corner.set_road_input(u.q_ext);
         for j in 0..n {
             let t0 = self.t + j as f64 * sub;
             trial.rk4(t0, sub, u);

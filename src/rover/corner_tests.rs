@@ -14,12 +14,13 @@ fn held(z_a: f64, v_a: f64) -> CornerInputs {
         z_a,
         v_a,
         v: crate::params::Inputs::default().v,
+        q_ext: 0.0,
         s: 0.0,
     }
 }
 
 fn run(p: &Params, x_offset: f64, track: Track) -> CornerRun {
-    CornerRun::start(Corner::new(p, x_offset, track).expect("corner"), 0.0).expect("run")
+    CornerRun::start(Corner::new(p, x_offset, track, 0.0).expect("corner"), 0.0).expect("run")
 }
 
 fn index(name: &str) -> usize {
@@ -89,9 +90,9 @@ fn the_rear_wheel_rolls_over_the_front_wheels_road_and_the_right_track_is_anothe
         ..Params::default()
     };
     let wheelbase = 2.29;
-    let mut front = Corner::new(&p, 0.0, Track::Left).unwrap();
-    let mut rear = Corner::new(&p, -wheelbase, Track::Left).unwrap();
-    let mut right = Corner::new(&p, 0.0, Track::Right).unwrap();
+    let mut front = Corner::new(&p, 0.0, Track::Left, 0.0).unwrap();
+    let mut rear = Corner::new(&p, -wheelbase, Track::Left, 0.0).unwrap();
+    let mut right = Corner::new(&p, 0.0, Track::Right, 0.0).unwrap();
     assert_eq!(right.params().seed, p.seed + RIGHT_SEED_OFFSET);
     let (mut same, mut differ) = (0.0f64, 0.0f64);
     for k in 0..2000 {
@@ -139,7 +140,7 @@ fn an_h_max_too_long_for_rk4_is_refused_by_name() {
         h_max: 5e-3,
         ..Params::default()
     };
-    let e = CornerRun::start(Corner::new(&p, 0.0, Track::Left).unwrap(), 0.0)
+    let e = CornerRun::start(Corner::new(&p, 0.0, Track::Left, 0.0).unwrap(), 0.0)
         .unwrap_err()
         .to_string();
     assert!(
@@ -223,4 +224,42 @@ fn the_tables_shared_rows_bind_the_quarter_cars_values() {
     assert_eq!((c.k, c.c, c.m1), (q.k, q.c, q.m1));
     assert_eq!(c.road_class, crate::road::RoadClass::C);
     assert_eq!(c.road_method, crate::params::RoadMethod::Ar1);
+}
+
+#[test]
+fn an_external_bump_lifts_the_wheel_and_pushes_the_chassis_up() {
+    let p = Params {
+        road_method: crate::params::RoadMethod::External,
+        h_max: 1e-4,
+        ..Params::default()
+    };
+    let mut r = run(&p, 0.0, Track::Left);
+    let y2_0 = r.state()[0];
+    let (mut f_max, mut y2_max) = (f64::MIN, f64::MIN);
+    for k in 0..2000 {
+        // A 20 mm half-sine of 0.2 s under the wheel.
+        let t = k as f64 * 1e-3;
+        let q = if t < 0.2 {
+            0.02 * (std::f64::consts::PI * t / 0.2).sin()
+        } else {
+            0.0
+        };
+        let u = CornerInputs {
+            q_ext: q,
+            ..held(0.0, 0.0)
+        };
+        r.advance(1e-3, &u).expect("step");
+        let now = r.instant(&u);
+        f_max = f_max.max(now.force);
+        y2_max = y2_max.max(r.state()[0] - y2_0);
+    }
+    // The soil gives way under the extra load: the wheel rises by less than the bump.
+    assert!(y2_max > 0.005 && y2_max < 0.02, "wheel lift {y2_max}");
+    assert!(f_max > 0.0, "the suspension pushed the chassis up: {f_max}");
+    let settled = r.instant(&held(0.0, 0.0));
+    assert!(
+        settled.force.abs() < 1e-2,
+        "back at rest: {}",
+        settled.force
+    );
 }

@@ -144,9 +144,14 @@ impl Rover {
             )));
         }
         let p = params.corner_params();
+        if p.road_method == crate::params::RoadMethod::External {
+            return Err(SimError::Unsupported(
+                "the monolithic rover has no road input: its roads are ar1 or harmonic".into(),
+            ));
+        }
         let corner = |i: usize| {
             let (x_offset, track) = params.corner_placement(i);
-            Corner::new(&p, x_offset, track)
+            Corner::new(&p, x_offset, track, 0.0)
         };
         let corners = [corner(0)?, corner(1)?, corner(2)?, corner(3)?];
         let mut x = [0.0; N];

@@ -18,8 +18,10 @@ pub const CHASSIS_IDENTIFIER: &str = "LunarRoverChassis";
 pub const CORNER_IDENTIFIER: &str = CORNER_TABLE.model_identifier;
 /// Name of the chassis component.
 pub const CHASSIS: &str = "chassis";
-/// Name of the SSD's parameter set (ecos applies it when `init` names it).
+/// Name of the SSD's parameter set of the setup (ecos applies a set when `init` names it).
 pub const PARAMETER_SET: &str = "rover";
+/// Name of the SSD's parameter set of the same rover with the decoupled body.
+pub const DECOUPLED_SET: &str = "rover_decoupled";
 
 /// The vehicle and its run.
 #[derive(Clone, Debug)]
@@ -37,8 +39,9 @@ pub struct RoverSetup {
 }
 
 impl Default for RoverSetup {
-    /// The LRV-class body on four default corners (class C road at 10 km/h), with the force
-    /// prediction, for 10 s.
+    /// The LRV-class body on four default corners (class C road at 10 km/h), with the
+    /// chassis' force prediction (stable at 10 ms and 2 to 3 times more accurate at 1 ms than
+    /// held forces with this light body, measured in the README), for 10 s.
     fn default() -> RoverSetup {
         RoverSetup {
             body: Body::default(),
@@ -71,9 +74,8 @@ impl RoverSetup {
         }
     }
 
-    /// The system: the chassis and the corners FL, FR, RL, RR with their parameters, and the
-    /// twelve connections.
-    pub fn system(&self) -> System {
+    /// The parameters of each component, the chassis first, then FL, FR, RL, RR.
+    fn parameters(&self) -> Vec<Vec<(String, ParamValue)>> {
         let b = &self.body;
         let c = self.corner_params();
         let (k_coupling, c_coupling) = if self.force_prediction {
@@ -82,18 +84,53 @@ impl RoverSetup {
             (0.0, 0.0)
         };
         let real = |n: &str, v: f64| (n.to_string(), ParamValue::Real(v));
+        let mut all = vec![vec![
+            real("M", b.mass),
+            real("I_pitch", b.pitch_inertia),
+            real("I_roll", b.roll_inertia),
+            real("wheelbase", b.wheelbase),
+            real("track", b.track),
+            real("k_coupling", k_coupling),
+            real("c_coupling", c_coupling),
+        ]];
+        for i in 0..4 {
+            let x_offset = if i < 2 { 0.0 } else { -b.wheelbase };
+            all.push(vec![
+                real("m1", c.m1),
+                real("k", c.k),
+                real("c", c.c),
+                real("X0", c.x_start),
+                real("x_offset", x_offset),
+                ("seed".into(), ParamValue::Integer(c.seed)),
+                ("track".into(), ParamValue::Integer(i % 2)),
+            ]);
+        }
+        all
+    }
+
+    /// The system: the chassis and the corners FL, FR, RL, RR, the twelve connections, and
+    /// two parameter sets: [`PARAMETER_SET`] of this setup and [`DECOUPLED_SET`], the same with
+    /// the decoupled body ([`Body::decoupled`]).
+    pub fn system(&self) -> System {
+        let decoupled = RoverSetup {
+            body: Body::decoupled(self.body.mass),
+            ..self.clone()
+        };
+        let mut sets: Vec<_> = self
+            .parameters()
+            .into_iter()
+            .zip(decoupled.parameters())
+            .map(|(own, dec)| {
+                vec![
+                    (PARAMETER_SET.to_string(), own),
+                    (DECOUPLED_SET.to_string(), dec),
+                ]
+            })
+            .collect();
         let chassis = Component {
             name: CHASSIS.into(),
             identifier: CHASSIS_IDENTIFIER,
-            parameters: vec![
-                real("M", b.mass),
-                real("I_pitch", b.pitch_inertia),
-                real("I_roll", b.roll_inertia),
-                real("wheelbase", b.wheelbase),
-                real("track", b.track),
-                real("k_coupling", k_coupling),
-                real("c_coupling", c_coupling),
-            ],
+            parameter_sets: sets.remove(0),
             recorded: [
                 "heave",
                 "pitch",
@@ -108,21 +145,12 @@ impl RoverSetup {
         };
         let mut components = vec![chassis];
         let mut connections = Vec::new();
-        for (i, name) in CORNERS.iter().enumerate() {
-            let x_offset = if i < 2 { 0.0 } else { -b.wheelbase };
+        for (name, parameter_sets) in CORNERS.iter().zip(sets) {
             components.push(Component {
                 name: name.to_string(),
                 identifier: CORNER_IDENTIFIER,
-                parameters: vec![
-                    real("m1", c.m1),
-                    real("k", c.k),
-                    real("c", c.c),
-                    real("X0", c.x_start),
-                    real("x_offset", x_offset),
-                    ("seed".into(), ParamValue::Integer(c.seed)),
-                    ("track".into(), ParamValue::Integer((i % 2) as i32)),
-                ],
-                recorded: ["Fz", "y2"].map(String::from).to_vec(),
+                parameter_sets,
+                recorded: ["Fz", "y2", "q", "X"].map(String::from).to_vec(),
             });
             let link = |from: (&str, String), to: (&str, String)| Connection {
                 from: (from.0.to_string(), from.1),
@@ -136,7 +164,6 @@ impl RoverSetup {
             name: "LunarRover".into(),
             components,
             connections,
-            parameter_set: PARAMETER_SET.into(),
             experiment: (0.0, self.stop),
         }
     }
@@ -155,9 +182,9 @@ mod tests {
         assert_eq!(sys.connections.len(), 12);
         for (i, comp) in sys.components[1..].iter().enumerate() {
             let (x_offset, track) = mono.corner_placement(i);
+            let own = sys.parameters(comp, PARAMETER_SET);
             let get = |n: &str| {
-                comp.parameters
-                    .iter()
+                own.iter()
                     .find(|(m, _)| m == n)
                     .map(|(_, v)| *v)
                     .expect("bound")

@@ -142,7 +142,7 @@ pub const VARIABLES: &[Variable] = &[
     Variable::par_real("rms_window", "s", 1.0, "Running-RMS window (MTVV)").min(0.01).max(100.0),
     // inputs
     wheel::row::V,
-    Variable::input_real("q_ext", "m", 0.0, "External road height (road_method = external)").display("mm").min(-100.0).max(100.0),
+    wheel::row::Q_EXT,
     Variable::input_real("F_ext", "N", 0.0, "External vertical force on the sprung mass (positive up)").min(-1e9).max(1e9).field("f_ext"),
     wheel::row::S,
     // outputs (dependencies: the continuous states and inputs each depends on directly)

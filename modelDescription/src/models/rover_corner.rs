@@ -4,7 +4,7 @@
 //! the attachment point's height and velocity, the corner returns the suspension's force on
 //! the chassis). The wheel, soil and road rows are the quarter car's ([`super::wheel`]).
 
-use super::shared::{PROFILE_METHOD, ROAD_CLASS, display, si, unit};
+use super::shared::{CORNER_ROAD_METHOD, ROAD_CLASS, display, si, unit};
 use super::wheel::{CONTACT_MODEL, LOAD_LAW, SOIL_PRESET, row};
 use crate::table::*;
 
@@ -32,7 +32,7 @@ pub const TABLE: ModelTable = ModelTable {
         &CONTACT_MODEL,
         &LOAD_LAW,
         &SOIL_PRESET,
-        &PROFILE_METHOD,
+        &CORNER_ROAD_METHOD,
         &ROAD_CLASS,
     ],
     variables: VARIABLES,
@@ -109,7 +109,7 @@ pub const VARIABLES: &[Variable] = &[
     row::KT,
     row::ZETA_T,
     // The road and where the wheel is on it.
-    Variable::par_enum("road_method", "ProfileMethod", 1, "Road generator in distance: ar1 or harmonic (the quarter car's items of the same names)"),
+    Variable::par_enum("road_method", "CornerRoadMethod", 1, "Road: ar1 or harmonic in distance (the quarter car's road for the same seed), or external (the input q_ext)"),
     Variable::par_enum("road_class", "RoadClass", 3, "ISO 8608 road class (default C)"),
     row::SEED,
     Variable::par_int("track", 0, "Track the wheel rolls on: 0 left (the road of seed), 1 right (the road of seed + 1000003, independent of the left)"),
@@ -124,18 +124,19 @@ pub const VARIABLES: &[Variable] = &[
     Variable::input_real("z_a", "m", 0.0, "Height of the suspension's attachment point on the chassis, deviation from static (the chassis' z_xx)").display("mm").min(-10.0).max(10.0),
     Variable::input_real("v_a", "m/s", 0.0, "Vertical velocity of the attachment point (the chassis' v_xx)").min(-100.0).max(100.0),
     row::V,
+    row::Q_EXT,
     row::S,
     Variable::output_real("F", "N", "Force of the suspension on the chassis at the attachment point, up, deviation from static (the chassis' F_xx)").depends_on(&["z_a", "v_a"]).field("force"),
     Variable::output_real("y2", "m", "Wheel-centre height").display("mm").depends_on(&[]),
     Variable::output_real("v2", "m/s", "Wheel vertical velocity").depends_on(&[]),
-    Variable::output_real("a2", "m/s2", "Wheel vertical acceleration").depends_on(&["z_a", "v_a", "v", "s"]),
+    Variable::output_real("a2", "m/s2", "Wheel vertical acceleration").depends_on(&["z_a", "v_a", "v", "q_ext", "s"]),
     Variable::output_real("d", "m", "Suspension deflection from static (attachment point minus wheel)").display("mm").depends_on(&["z_a"]),
     Variable::output_real("X", "m", "Position of the wheel along its track: X0 + x_offset + distance travelled").depends_on(&[]).field("distance"),
-    Variable::output_real("q", "m", "Road height under the wheel centre").display("mm").depends_on(&[]),
-    Variable::output_real("z", "m", "Sinkage (contact penetration; negative when airborne)").display("mm").depends_on(&[]),
-    Variable::output_real("Fz", "N", "Vertical contact force").min(0.0).depends_on(&["v", "s"]).field("fz"),
-    Variable::output_real("Rc", "N", "Compaction / motion resistance").depends_on(&[]).field("rc"),
-    Variable::output_bool("in_contact", "Wheel in contact").depends_on(&["v", "s"]),
+    Variable::output_real("q", "m", "Road height under the wheel centre").display("mm").depends_on(&["q_ext"]),
+    Variable::output_real("z", "m", "Sinkage (contact penetration; negative when airborne)").display("mm").depends_on(&["q_ext"]),
+    Variable::output_real("Fz", "N", "Vertical contact force").min(0.0).depends_on(&["v", "q_ext", "s"]).field("fz"),
+    Variable::output_real("Rc", "N", "Compaction / motion resistance").depends_on(&["q_ext"]).field("rc"),
+    Variable::output_bool("in_contact", "Wheel in contact").depends_on(&["v", "q_ext", "s"]),
     Variable::output_real("dlc", "1", "Dynamic load coefficient std(Fz)/((m1+m2) g) since the start").min(0.0).depends_on(&[]),
     Variable::output_real("d_rms", "m", "RMS suspension deflection since the start").display("mm").min(0.0).depends_on(&[]),
     Variable::output_real("d_peak", "m", "Peak |d| since the start").display("mm").min(0.0).depends_on(&[]),

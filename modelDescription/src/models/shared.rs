@@ -55,6 +55,9 @@ const HARMONIC: EnumItem = item(
     "Sum of about 1000 random-phase harmonics sampled from the ISO 8608 PSD",
 );
 
+/// The road taken from an input.
+const EXTERNAL_DESCRIPTION: &str = "Road height taken from the input q_ext";
+
 /// `RoadMethod`: how the terrain height is produced.
 pub const ROAD_METHOD: EnumType = EnumType {
     name: "RoadMethod",
@@ -67,7 +70,7 @@ pub const ROAD_METHOD: EnumType = EnumType {
             3,
             "The paper's eq. 18 (corrected): first-order filtered white noise in time",
         ),
-        item("external", 4, "Road height taken from the input q_ext"),
+        item("external", 4, EXTERNAL_DESCRIPTION),
     ],
 };
 
@@ -94,4 +97,14 @@ pub const ROAD_CLASS: EnumType = EnumType {
         item("H", 8, "Gd(n0) = 262144e-6 m3"),
         item("custom", 9, "Gd(n0) and w from the parameters Gd_n0 and w"),
     ],
+};
+
+/// `CornerRoadMethod`: the generators of [`ROAD_METHOD`] a rover corner provides: the roads in
+/// distance with the same values, and the external input (3 here: the items are numbered in
+/// order); not the time filter, which draws white noise per time step, a road four corners
+/// crossing one track could not share.
+pub const CORNER_ROAD_METHOD: EnumType = EnumType {
+    name: "CornerRoadMethod",
+    description: "Road of a rover corner: in distance, or the input q_ext",
+    items: &[AR1, HARMONIC, item("external", 3, EXTERNAL_DESCRIPTION)],
 };

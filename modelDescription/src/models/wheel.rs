@@ -184,4 +184,7 @@ pub mod row {
     /// The row `s`.
     #[rustfmt::skip]
     pub const S: Variable = Variable::input_real("s", "1", 0.0, "Wheel slip").min(-1.0).max(1.0);
+    /// The row `q_ext`.
+    #[rustfmt::skip]
+    pub const Q_EXT: Variable = Variable::input_real("q_ext", "m", 0.0, "External road height (road_method = external)").display("mm").min(-100.0).max(100.0);
 }

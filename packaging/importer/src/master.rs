@@ -33,6 +33,13 @@ pub struct Master<'a> {
     t: f64,
 }
 
+/// The value reference of variable `var` of component `comp` described by `d`.
+fn value_reference(d: &FmiModelDescription, comp: &str, var: &str) -> Result<u32, String> {
+    d.variable(var)
+        .map(|(_, v)| v.value_reference)
+        .ok_or_else(|| format!("{comp}: no variable {var}"))
+}
+
 /// The status check of one call, with the instance's last log lines on failure.
 fn checked(inst: &Instance<'_>, name: &str, what: &str, st: crate::Status) -> Result<(), String> {
     st.check().map_err(|e| {
@@ -48,10 +55,15 @@ fn checked(inst: &Instance<'_>, name: &str, what: &str, st: crate::Status) -> Re
 }
 
 impl<'a> Master<'a> {
-    /// Instantiates every component, sets its parameters, sets up the experiment from
-    /// `start` (no stop time) and initialises, propagating the initial outputs to the inputs
-    /// once per component in initialisation mode.
-    pub fn new(system: &System, fmus: &[LoadedFmu<'a>], start: f64) -> Result<Master<'a>, String> {
+    /// Instantiates every component, sets its parameters of the set `parameter_set`, sets up
+    /// the experiment from `start` (no stop time) and initialises, propagating the initial
+    /// outputs to the inputs once per component in initialisation mode.
+    pub fn new(
+        system: &System,
+        fmus: &[LoadedFmu<'a>],
+        parameter_set: &str,
+        start: f64,
+    ) -> Result<Master<'a>, String> {
         let descriptions: Vec<(&str, FmiModelDescription)> = fmus
             .iter()
             .map(|f| (f.identifier, f.description.clone()))
@@ -74,11 +86,8 @@ impl<'a> Master<'a> {
                 false,
             )
             .map_err(|e| format!("{}: fmi2Instantiate failed: {e}", c.name))?;
-            for (name, value) in &c.parameters {
-                let (vr, _) = f
-                    .description
-                    .variable(name)
-                    .ok_or_else(|| format!("{}: no variable {name}", c.name))?;
+            for (name, value) in &system.parameters(c, parameter_set) {
+                let vr = value_reference(f.description, &c.name, name)?;
                 let st = match value {
                     ParamValue::Real(x) => inst.set_real(&[vr], &[*x]),
                     ParamValue::Integer(i) => inst.set_integer(&[vr], &[*i]),
@@ -99,12 +108,7 @@ impl<'a> Master<'a> {
                 .position(|m| m == n)
                 .ok_or(format!("no component {n}"))
         };
-        let vr = |i: usize, var: &str| {
-            descs[i]
-                .variable(var)
-                .map(|(vr, _)| vr)
-                .ok_or(format!("{}: no variable {var}", names[i]))
-        };
+        let vr = |i: usize, var: &str| value_reference(descs[i], &names[i], var);
         let mut links = Vec::new();
         for k in &system.connections {
             let (a, b) = (index(&k.from.0)?, index(&k.to.0)?);
@@ -169,13 +173,30 @@ impl<'a> Master<'a> {
             .iter()
             .position(|n| n == comp)
             .ok_or_else(|| format!("no component {comp}"))?;
-        let (vr, _) = self.descriptions[i]
-            .variable(var)
-            .ok_or_else(|| format!("{comp}: no variable {var}"))?;
+        let vr = value_reference(self.descriptions[i], comp, var)?;
         self.instances[i]
             .get_real(&[vr])
             .map(|v| v[0])
             .map_err(|e| format!("{comp}.{var}: fmi2GetReal failed: {e}"))
+    }
+
+    /// Sets the Real input `var` of component `comp` (an input no connection drives).
+    pub fn set(&mut self, comp: &str, var: &str, value: f64) -> Result<(), String> {
+        let i = self
+            .names
+            .iter()
+            .position(|n| n == comp)
+            .ok_or_else(|| format!("no component {comp}"))?;
+        let vr = value_reference(self.descriptions[i], comp, var)?;
+        if self
+            .links
+            .iter()
+            .any(|&(_, _, b, vr_b)| b == i && vr_b == vr)
+        {
+            return Err(format!("{comp}.{var} is driven by a connection"));
+        }
+        let st = self.instances[i].set_real(&[vr], &[value]);
+        checked(&self.instances[i], comp, &format!("setting {var}"), st)
     }
 
     /// Terminates every instance.
