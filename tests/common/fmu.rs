@@ -1,29 +1,185 @@
-//! Building, unpacking and loading the FMU, once per test binary.
+//! Building, unpacking and loading the workspace's FMUs, once per test binary.
+//!
+//! `cargo run --release -p packaging` builds every FMU of the workspace into
+//! `<target>/fmu/<modelIdentifier>.fmu`; [`workspace_fmu`] gives any of them by its model
+//! identifier, unpacked into a directory of this test binary, its shared library loaded and its
+//! `modelDescription.xml` parsed. The quarter car's functions ([`load`], [`fmu_dir`], ...) and
+//! RoadProfile's ([`load_road_profile`], [`road_profile_dir`]) are thin wrappers over it.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
-use fmi2_importer::FmuLibrary;
+use fmi2_importer::{FmuLibrary, Instance};
 use lunar_rover::model_description::MODEL_IDENTIFIER;
 
-/// Environment variable naming an already unpacked FMU directory (set for child processes, so
-/// that they neither rebuild nor re-extract while the parent uses the files).
+use super::model::Model;
+
+/// Environment variable naming an already unpacked FMU directory of the quarter car (set for
+/// child processes, so that they neither rebuild nor re-extract while the parent uses the
+/// files); the other FMUs are then taken from its siblings `<dir>-<modelIdentifier>`.
 pub const FMU_DIR_ENV: &str = "LUNAR_TEST_FMU_DIR";
 
-/// The packaged archive and the directory it was unpacked into.
-struct Unpacked {
-    fmu: PathBuf,
-    dir: PathBuf,
+/// Lists the workspace's FMUs for `$callback`, one `module_name: "ModelIdentifier"` pair each:
+/// the single place to add an FMU to the generic Rust suites (`tests/fmu_misuse_models.rs`
+/// makes a test module of each pair; [`WORKSPACE_FMUS`] is the list of identifiers).
+#[macro_export]
+macro_rules! workspace_fmus {
+    ($callback:ident) => {
+        $callback! {
+            lunar_rover_quarter_car: "LunarRoverQuarterCar",
+            road_profile: "RoadProfile",
+        }
+    };
 }
 
-static UNPACKED: OnceLock<Result<Unpacked, String>> = OnceLock::new();
-static LIBRARY: OnceLock<FmuLibrary> = OnceLock::new();
-static ROAD: OnceLock<Result<Unpacked, String>> = OnceLock::new();
-static ROAD_LIBRARY: OnceLock<FmuLibrary> = OnceLock::new();
+/// The model identifiers of a [`workspace_fmus!`] list.
+macro_rules! identifiers {
+    ($($module:ident: $id:literal),* $(,)?) => {
+        &[$($id),*]
+    };
+}
+
+/// The model identifiers of every FMU the workspace packages (the generic suites run over
+/// each): the identifiers of [`workspace_fmus!`].
+pub const WORKSPACE_FMUS: &[&str] = workspace_fmus!(identifiers);
 
 /// Model identifier of the workspace's second FMU (packaging builds it with the quarter car).
 pub const ROAD_PROFILE: &str = "RoadProfile";
+
+/// One packaged FMU of the workspace, unpacked and loaded for this test binary.
+pub struct WorkspaceFmu {
+    /// Its model identifier (the `.fmu` and `.so` file names).
+    pub id: String,
+    /// The packaged archive, `<target>/fmu/<id>.fmu`.
+    pub fmu: PathBuf,
+    /// The directory it was unpacked into.
+    pub dir: PathBuf,
+    /// The importer's handle of `binaries/linux64/<id>.so` in `dir`.
+    pub library: FmuLibrary,
+    /// Its unpacked `modelDescription.xml`, parsed with the schema types.
+    pub model: Model,
+}
+
+impl WorkspaceFmu {
+    /// `file:///...` URI of the unpacked `resources` directory (which may not exist).
+    pub fn resource_uri(&self) -> String {
+        format!("file://{}/resources", self.dir.display())
+    }
+
+    /// The shared library inside the unpacked `.fmu`.
+    pub fn so_path(&self) -> PathBuf {
+        so_in(&self.dir, &self.id)
+    }
+
+    /// The GUID of its model description.
+    pub fn guid(&self) -> &str {
+        &self.model.md.guid
+    }
+
+    /// Instantiates it as Co-Simulation with its GUID (panics with the log on failure).
+    pub fn instantiate(&'static self, name: &str) -> Instance<'static> {
+        Instance::instantiate(
+            &self.library,
+            name,
+            self.guid(),
+            &self.resource_uri(),
+            false,
+            false,
+        )
+        .unwrap_or_else(|e| panic!("fmi2Instantiate of {} failed: {e}", self.id))
+    }
+}
+
+/// The FMUs unpacked so far (leaked: they live as long as the test binary).
+static REGISTRY: Mutex<Vec<&'static WorkspaceFmu>> = Mutex::new(Vec::new());
+/// The outcome of the one packaging build of this test binary.
+static BUILT: OnceLock<Result<(), String>> = OnceLock::new();
+
+/// The packaged FMU whose model identifier is `id`: built (once per test binary, every FMU at
+/// once), unpacked, loaded and its model description parsed on first use. Panics with the
+/// reason if any of it fails.
+pub fn workspace_fmu(id: &str) -> &'static WorkspaceFmu {
+    let mut registry = REGISTRY.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(found) = registry.iter().find(|f| f.id == id) {
+        return found;
+    }
+    let fmu: &'static WorkspaceFmu =
+        Box::leak(Box::new(open(id).unwrap_or_else(|e| panic!("{id}: {e}"))));
+    registry.push(fmu);
+    fmu
+}
+
+/// Builds (unless a parent process did), unpacks, loads and parses FMU `id`.
+fn open(id: &str) -> Result<WorkspaceFmu, String> {
+    let fmu = target_dir().join("fmu").join(format!("{id}.fmu"));
+    let dir = unpack_dir(id);
+    let from_parent = std::env::var_os(FMU_DIR_ENV).is_some();
+    if !(from_parent && dir.join("modelDescription.xml").is_file()) {
+        if !from_parent {
+            BUILT.get_or_init(build_fmu).clone()?;
+        }
+        if !fmu.is_file() {
+            return Err(format!(
+                "`cargo run --release -p packaging` did not write {}",
+                fmu.display()
+            ));
+        }
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir)
+                .map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
+        }
+        unzip(&fmu, &dir)?;
+    }
+    let xml_path = dir.join("modelDescription.xml");
+    let xml = std::fs::read_to_string(&xml_path)
+        .map_err(|e| format!("read {}: {e}", xml_path.display()))?;
+    let model = Model::from_xml(&xml)?;
+    let so = so_in(&dir, id);
+    let library =
+        FmuLibrary::load(&so).map_err(|e| format!("cannot load {}: {e}", so.display()))?;
+    Ok(WorkspaceFmu {
+        id: id.to_string(),
+        fmu,
+        dir,
+        library,
+        model,
+    })
+}
+
+/// `binaries/linux64/<id>.so` below `dir`.
+fn so_in(dir: &Path, id: &str) -> PathBuf {
+    dir.join("binaries")
+        .join("linux64")
+        .join(format!("{id}.so"))
+}
+
+/// Where FMU `id` is unpacked: `<tmp>/fmu-<test binary>` for the quarter car (or the directory
+/// [`FMU_DIR_ENV`] names), its sibling `...-<id>` for the others.
+fn unpack_dir(id: &str) -> PathBuf {
+    let base = match std::env::var_os(FMU_DIR_ENV) {
+        Some(dir) => PathBuf::from(dir),
+        None => {
+            let stem = std::env::current_exe()
+                .ok()
+                .and_then(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+                .unwrap_or_else(|| "tests".to_string());
+            Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmu-{stem}"))
+        }
+    };
+    if id == MODEL_IDENTIFIER {
+        return base;
+    }
+    let name = base
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    base.with_file_name(format!("{name}-{id}"))
+}
+
+/// The quarter car (the crate's own model identifier).
+fn quarter_car() -> &'static WorkspaceFmu {
+    workspace_fmu(MODEL_IDENTIFIER)
+}
 
 /// The cargo target directory (parent of `CARGO_TARGET_TMPDIR`).
 pub fn target_dir() -> PathBuf {
@@ -35,107 +191,38 @@ pub fn target_dir() -> PathBuf {
 
 /// Path of the packaged `.fmu` (built on first use).
 pub fn fmu_path() -> &'static Path {
-    &unpacked().fmu
+    &quarter_car().fmu
 }
 
 /// Directory holding the unpacked `.fmu` of this test binary.
 pub fn fmu_dir() -> &'static Path {
-    &unpacked().dir
+    &quarter_car().dir
 }
 
 /// The shared library inside the unpacked `.fmu`.
 pub fn so_path() -> PathBuf {
-    fmu_dir()
-        .join("binaries")
-        .join("linux64")
-        .join(format!("{MODEL_IDENTIFIER}.so"))
+    quarter_car().so_path()
 }
 
 /// `file:///...` URI of the unpacked `resources` directory (may not exist: the model needs none).
 pub fn resource_uri() -> String {
-    format!("file://{}/resources", fmu_dir().display())
+    quarter_car().resource_uri()
 }
 
 /// The importer's library handle of the unpacked shared library (loaded once).
 pub fn load() -> &'static FmuLibrary {
-    LIBRARY.get_or_init(|| {
-        let so = so_path();
-        FmuLibrary::load(&so).unwrap_or_else(|e| panic!("cannot load {}: {e}", so.display()))
-    })
+    &quarter_car().library
 }
 
 /// The importer's library handle of the unpacked `RoadProfile.fmu` (built with the quarter car
 /// on first use, loaded once).
 pub fn load_road_profile() -> &'static FmuLibrary {
-    ROAD_LIBRARY.get_or_init(|| {
-        let so = road_profile_dir()
-            .join("binaries")
-            .join("linux64")
-            .join(format!("{ROAD_PROFILE}.so"));
-        FmuLibrary::load(&so).unwrap_or_else(|e| panic!("cannot load {}: {e}", so.display()))
-    })
+    &workspace_fmu(ROAD_PROFILE).library
 }
 
 /// Directory holding the unpacked `RoadProfile.fmu` of this test binary.
 pub fn road_profile_dir() -> &'static Path {
-    let u = ROAD.get_or_init(|| {
-        let built = unpacked();
-        let fmu = built.fmu.with_file_name(format!("{ROAD_PROFILE}.fmu"));
-        let dir = built.dir.with_file_name(format!(
-            "{}-{ROAD_PROFILE}",
-            built
-                .dir
-                .file_name()
-                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
-        ));
-        if dir.exists() {
-            std::fs::remove_dir_all(&dir)
-                .map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
-        }
-        unzip(&fmu, &dir)?;
-        Ok(Unpacked { fmu, dir })
-    });
-    match u {
-        Ok(u) => &u.dir,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn unpacked() -> &'static Unpacked {
-    match UNPACKED.get_or_init(build_and_unpack) {
-        Ok(u) => u,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn build_and_unpack() -> Result<Unpacked, String> {
-    let fmu = target_dir()
-        .join("fmu")
-        .join(format!("{MODEL_IDENTIFIER}.fmu"));
-    if let Some(dir) = std::env::var_os(FMU_DIR_ENV) {
-        return Ok(Unpacked {
-            fmu,
-            dir: PathBuf::from(dir),
-        });
-    }
-    build_fmu()?;
-    if !fmu.is_file() {
-        return Err(format!(
-            "`cargo run --release -p packaging` did not write {}",
-            fmu.display()
-        ));
-    }
-    let stem = std::env::current_exe()
-        .ok()
-        .and_then(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
-        .unwrap_or_else(|| "tests".to_string());
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmu-{stem}"));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir)
-            .map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
-    }
-    unzip(&fmu, &dir)?;
-    Ok(Unpacked { fmu, dir })
+    &workspace_fmu(ROAD_PROFILE).dir
 }
 
 /// Runs `cargo run --release -p packaging` in the crate root with the `CARGO` of this test run.

@@ -1,8 +1,10 @@
 //! Shared helpers of the FMU integration tests.
 //!
-//! - [`fmu`]: builds the `.fmu` once per test binary (`cargo run --release -p packaging`) and
-//!   unpacks it into a per-binary temporary directory; [`load`] gives the importer's
-//!   (`fmi2_importer`) `FmuLibrary` of the unpacked shared library.
+//! - [`fmu`]: builds every `.fmu` of the workspace once per test binary (`cargo run --release
+//!   -p packaging`); `fmu::workspace_fmu(id)` gives one by model identifier, unpacked into a
+//!   per-binary temporary directory, loaded and its model description parsed;
+//!   `fmu::WORKSPACE_FMUS` lists them; [`load`] gives the importer's (`fmi2_importer`)
+//!   `FmuLibrary` of the quarter car.
 //! - [`model`]: the variables, read from `lunar_rover::model_description`'s XML with the schema
 //!   types `model_description::schema` (value references are never numbered by hand).
 //! - [`validate`]: the FMI 2.0 rules a model description must satisfy, on the schema types.
@@ -10,6 +12,8 @@
 //! - [`run`]: lifecycle helpers (instantiate, initialise, step, traces of named outputs).
 //! - [`reference`]: the physics core driven with the same communication steps.
 //! - [`me`]: the Model Exchange layout (from `<Derivatives>`) and a small ME master.
+//! - `misuse/` (not a module here: the two misuse catalogues include it with `#[path]`): the
+//!   machinery of the misuse catalogue and its model-independent case builders.
 
 #![allow(dead_code)]
 

@@ -101,10 +101,8 @@ static MODEL: OnceLock<Model> = OnceLock::new();
 /// The model description of the crate (parsed once).
 pub fn model() -> &'static Model {
     MODEL.get_or_init(|| {
-        let md = FmiModelDescription::from_xml(md::MODEL_DESCRIPTION_XML)
-            .unwrap_or_else(|e| panic!("MODEL_DESCRIPTION_XML: {e}"));
-        let vars = md.model_variables.variables.iter().map(convert).collect();
-        Model { md, vars }
+        Model::from_xml(md::MODEL_DESCRIPTION_XML)
+            .unwrap_or_else(|e| panic!("MODEL_DESCRIPTION_XML: {e}"))
     })
 }
 
@@ -149,6 +147,18 @@ fn convert(v: &ScalarVariable) -> Var {
 }
 
 impl Model {
+    /// Parses a `modelDescription.xml` (any FMU's) with the schema types.
+    pub fn from_xml(xml: &str) -> Result<Model, String> {
+        let md = FmiModelDescription::from_xml(xml)?;
+        let vars = md.model_variables.variables.iter().map(convert).collect();
+        Ok(Model { md, vars })
+    }
+
+    /// The value reference of the variable called `name`, from the XML (panics if absent).
+    pub fn vr(&self, name: &str) -> u32 {
+        self.var(name).vr
+    }
+
     /// The variable called `name` (panics with the name if absent).
     pub fn var(&self, name: &str) -> &Var {
         self.vars

@@ -1,9 +1,10 @@
 //! Lifecycle helpers over the importer's `Instance`: instantiate, set by name, initialise, step,
 //! and record named outputs into a [`Trace`].
 
-use super::fmu::{load, resource_uri};
-use super::model::{Base, model, vr};
+use super::fmu::workspace_fmu;
+use super::model::{Base, Var, model};
 use fmi2_importer::{Instance, LogRecord, Status};
+use lunar_rover::model_description::MODEL_IDENTIFIER;
 use model_description::schema::SimpleTypeKind;
 
 /// An instance of the loaded FMU.
@@ -27,18 +28,12 @@ pub enum Value {
 
 /// Instantiates the FMU as Co-Simulation with the XML's GUID (panics with the log on failure).
 pub fn instantiate(name: &str) -> Inst {
-    Instance::instantiate(load(), name, guid(), &resource_uri(), false, false)
-        .unwrap_or_else(|e| panic!("fmi2Instantiate failed: {e}"))
+    workspace_fmu(MODEL_IDENTIFIER).instantiate(name)
 }
 
 /// Sets the variable `name` with the function of its base type.
 pub fn set(inst: &mut Inst, name: &str, value: Value) -> Status {
-    let r = vr(name);
-    match value {
-        Value::Real(x) => inst.set_real(&[r], &[x]),
-        Value::Int(i) => inst.set_integer(&[r], &[i]),
-        Value::Bool(b) => inst.set_boolean(&[r], &[b]),
-    }
+    set_var(inst, model().var(name), value)
 }
 
 /// The enumeration item value of `item` in the declared type of variable `var`, from the
@@ -86,13 +81,19 @@ pub fn initialized(name: &str, settings: &[(&str, Value)]) -> Inst {
         let s = set(&mut inst, n, *v);
         expect_ok(&inst, s, &format!("set {n} = {v:?}"));
     }
-    let s = inst.setup_experiment(None, 0.0, None);
-    expect_ok(&inst, s, "fmi2SetupExperiment");
-    let s = inst.enter_initialization_mode();
-    expect_ok(&inst, s, "fmi2EnterInitializationMode");
-    let s = inst.exit_initialization_mode();
-    expect_ok(&inst, s, "fmi2ExitInitializationMode");
+    initialize(&mut inst, None);
     inst
+}
+
+/// SetupExperiment (`tolerance`, start 0, no stop time), Enter- and ExitInitializationMode on
+/// an instance of any FMU; every call must return fmi2OK.
+pub fn initialize(inst: &mut Inst, tolerance: Option<f64>) {
+    let s = inst.setup_experiment(tolerance, 0.0, None);
+    expect_ok(inst, s, "fmi2SetupExperiment");
+    let s = inst.enter_initialization_mode();
+    expect_ok(inst, s, "fmi2EnterInitializationMode");
+    let s = inst.exit_initialization_mode();
+    expect_ok(inst, s, "fmi2ExitInitializationMode");
 }
 
 /// `n` steps of size `h` from `t0`, communication points `t0 + i*h`.
@@ -106,16 +107,32 @@ pub fn read(inst: &Inst, names: &[&str]) -> Vec<f64> {
     names
         .iter()
         .map(|n| {
-            let r = vr(n);
-            let got = match m.var(n).base {
-                Base::Real => inst.get_real(&[r]).map(|v| v[0]),
-                Base::Integer => inst.get_integer(&[r]).map(|v| f64::from(v[0])),
-                Base::Boolean => inst.get_boolean(&[r]).map(|v| if v[0] { 1.0 } else { 0.0 }),
-                Base::String => panic!("{n} is a String"),
-            };
-            got.unwrap_or_else(|s| panic!("get {n} returned {s}; log: {:?}", inst.logs()))
+            read_var(inst, m.var(n))
+                .unwrap_or_else(|s| panic!("get {n} returned {s}; log: {:?}", inst.logs()))
         })
         .collect()
+}
+
+/// Reads variable `var` of any FMU now, with the getter of its base type (Boolean as 0/1,
+/// Integer as f64).
+pub fn read_var(inst: &Inst, var: &Var) -> Result<f64, Status> {
+    let r = var.vr;
+    match var.base {
+        Base::Real => inst.get_real(&[r]).map(|v| v[0]),
+        Base::Integer => inst.get_integer(&[r]).map(|v| f64::from(v[0])),
+        Base::Boolean => inst.get_boolean(&[r]).map(|v| if v[0] { 1.0 } else { 0.0 }),
+        Base::String => panic!("{} is a String", var.name),
+    }
+}
+
+/// Sets variable `var` of any FMU with the function of `value`'s type.
+pub fn set_var(inst: &mut Inst, var: &Var, value: Value) -> Status {
+    let r = var.vr;
+    match value {
+        Value::Real(x) => inst.set_real(&[r], &[x]),
+        Value::Int(i) => inst.set_integer(&[r], &[i]),
+        Value::Bool(b) => inst.set_boolean(&[r], &[b]),
+    }
 }
 
 /// Records `names` now and after every DoStep of `steps` (each must return fmi2OK).
