@@ -29,6 +29,7 @@ macro_rules! workspace_fmus {
         $callback! {
             lunar_rover_quarter_car: "LunarRoverQuarterCar",
             road_profile: "RoadProfile",
+            lunar_rover_corner: "LunarRoverCorner",
         }
     };
 }

@@ -13,7 +13,7 @@ from fmpy.fmi2 import FMU2Slave
 #: The model identifiers of every FMU the workspace packages (each at target/fmu/<id>.fmu): the
 #: list test_workspace_fmus.py runs over, the Python twin of WORKSPACE_FMUS in
 #: tests/common/fmu.rs. A new FMU is one more entry here.
-WORKSPACE_FMUS = ("LunarRoverQuarterCar", "RoadProfile")
+WORKSPACE_FMUS = ("LunarRoverQuarterCar", "RoadProfile", "LunarRoverCorner")
 
 #: Folder of the pythonfmu partner scripts.
 PARTNERS_DIR = Path(__file__).resolve().parent / "partners"

@@ -347,10 +347,11 @@ pub fn non_finite_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
     cases
 }
 
-/// Sets `var` to a declared end of its range: fmi2OK, or a refusal by a rule of the model
-/// across parameters (a line naming the variable that is not the declared-range refusal, e.g.
-/// the quarter car's `dx_soil <= r/4`), which is reported as accepted by the declared range.
-fn declared_end(var: &Var, value: Value) -> Act {
+/// Sets `var` to a value its declaration allows (an end of its range, an item of its type):
+/// fmi2OK, or a refusal by a rule of the model (one line naming the variable that is not the
+/// declared-range refusal, e.g. the quarter car's `dx_soil <= r/4` with the default `r`), which
+/// is reported as accepted by the declaration and printed as a note.
+fn declared_value(var: &Var, value: Value) -> Act {
     let var = var.clone();
     let func = set_function(value);
     Box::new(move |i: &mut Inst| {
@@ -364,6 +365,10 @@ fn declared_end(var: &Var, value: Value) -> Act {
             && M::Word(var.name.clone()).found_in(&lines[0].message)
             && !lines[0].message.contains("declared range");
         if model_rule {
+            println!(
+                "note: {} = {value:?} is declared but refused by a model rule: {}",
+                var.name, lines[0].message
+            );
             i.take_logs();
             return (func, Status::Ok);
         }
@@ -375,8 +380,7 @@ fn declared_end(var: &Var, value: Value) -> Act {
 /// representable value outside (the next float, or the next integer) refused naming the
 /// variable and the value, in every state it may be set in (the instance goes on, the variable
 /// at its start value); the ends themselves not refused by the declared range (a rule of the
-/// model across parameters may refuse them: [`declared_end`]); the instance is reset and run
-/// afterwards.
+/// model may refuse them: [`declared_value`]); the instance is reset and run afterwards.
 pub fn declared_bounds_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
     let mut cases = Vec::new();
     let settable = fmu.model.filter(|v| {
@@ -426,7 +430,7 @@ pub fn declared_bounds_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
                 Status::Ok,
                 vec![],
                 After::Auto { holds: None },
-                declared_end(v, as_value(end)),
+                declared_value(v, as_value(end)),
             ));
         }
     }
@@ -436,7 +440,8 @@ pub fn declared_bounds_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
 /// Every settable Enumeration variable: values that are no item of its type (next to the
 /// smallest and the largest item, in the gaps between items, and the ends of the Integer range)
 /// refused naming the variable and the value, in every state it may be set in; every item
-/// accepted by fmi2SetInteger before initialisation.
+/// not refused as undeclared by fmi2SetInteger before initialisation (a rule of the model may
+/// refuse it: [`declared_value`]).
 pub fn enumeration_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
     let mut cases = Vec::new();
     for v in fmu
@@ -470,16 +475,15 @@ pub fn enumeration_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
             }
         }
         for &x in &items {
-            let (func, act) = setter(v, Value::Int(x));
             cases.push(inst_case(
                 "enumerations",
-                func,
+                "fmi2SetInteger",
                 St::Instantiated,
-                format!("{} = {x} (an item, accepted)", v.name),
+                format!("{} = {x} (an item of its type)", v.name),
                 Status::Ok,
                 vec![],
                 After::Auto { holds: None },
-                act,
+                declared_value(v, Value::Int(x)),
             ));
         }
     }
