@@ -49,6 +49,12 @@ if grep -q "failed" <<<"$bench_out" || [ "$(grep -cE "^(Soil|SoilHysteretic|Rigi
     exit 1
 fi
 
+step "rover system: LunarRover.ssp against the monolithic rover (convergence tables, speed of both; 2 s runs)"
+rover_out="$(mktemp -d)"
+cargo run --release --quiet -p packaging -- rover --stop 2 --out "$rover_out" | grep -v "^binary \|^fmu: \|^cross-check"
+test -s "$rover_out/LunarRover.svg" && test -s "$rover_out/LunarRover.csv"
+rm -rf "$rover_out"
+
 step "valgrind memcheck of a full lifecycle through the C ABI"
 bash tests/valgrind.sh
 

@@ -341,7 +341,9 @@ at the input speed <code>v</code>: X0 is the vehicle's start (its front axle), x
 position from it (minus the wheelbase for a rear wheel, which so rolls over the front wheel's road a
 wheelbase later). <code>track</code> = 0 rolls on the road of <code>seed</code>, 1 on the road of
 seed + 1000003: the same ISO 8608 spectrum, independent of the left track (see the README on the
-choice). The hysteretic soil is refused: its node memory belongs to one wheel's path.</p>
+choice). The hysteretic soil is not offered: its node memory belongs to one wheel's path, and a
+rear wheel would not run in the front wheel's rut. <code>road_method</code> = external takes the road
+height from the input <code>q_ext</code> instead (a bump under one wheel, a road FMU).</p>
 "#;
 
 const CORNER_USAGE: &str = r#"<h2>Coupling it</h2>

@@ -344,7 +344,7 @@ fn figure(system: &Motion, reference: &Motion, step: f64) -> svg::Figure {
     };
     svg::Figure {
         title:
-            "LunarRover.ssp: chassis + 4 corners (Jacobi, held inputs) against the monolithic rover"
+            "LunarRover.ssp: chassis + 4 corners through the Jacobi master against the monolithic rover"
                 .into(),
         x_label: "time, s".into(),
         x: reference.t.clone(),

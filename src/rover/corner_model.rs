@@ -8,7 +8,7 @@ use super::corner::{Corner, Track};
 use super::corner_run::{CornerInputs, CornerRun, STATES};
 use crate::codec::{ByteReader, ByteWriter};
 use crate::error::{ParamError, SimError};
-use crate::model_description::enums::{ContactModel, CornerRoadMethod};
+use crate::model_description::enums::{ContactModel, CornerContactModel, CornerRoadMethod};
 use crate::model_description::rover_corner::{
     self as md, BOOLEAN_INDEX, Calculated, GUID, INTEGER_INDEX, Inputs, Outputs, Params,
     REAL_INDEX, VARIABLE_VRS,
@@ -31,7 +31,10 @@ impl Params {
             k: self.k,
             c: self.c,
             g: self.g,
-            contact_model: self.contact_model,
+            contact_model: match self.contact_model {
+                CornerContactModel::Rigid => ContactModel::Rigid,
+                CornerContactModel::Soil => ContactModel::Soil,
+            },
             load_law: self.load_law,
             soil_preset: self.soil_preset,
             kc: self.kc,
@@ -76,17 +79,10 @@ impl Params {
     }
 
     /// Checks every parameter: the declared ranges, the quarter car's rules for the rows it
-    /// shares, the track and the contact models a corner provides.
+    /// shares and the track.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_declared_ranges()?;
         self.wheel_track()?;
-        if self.contact_model == ContactModel::SoilHysteretic {
-            return Err(ParamError::new(
-                "contact_model",
-                ContactModel::SoilHysteretic as i32 as f64,
-                "contact_model = rigid (1) or soil (2): the hysteretic soil's node memory belongs to one wheel's path, which the rover's corners would not share",
-            ));
-        }
         self.quarter_car().validate()
     }
 

@@ -157,10 +157,9 @@ fn the_model_refuses_what_a_corner_cannot_be() {
         e.contains("track = 2") && e.contains("0 (left) or 1 (right)"),
         "{e}"
     );
-    let e = m
-        .set_integer(index("contact_model"), ContactModel::SoilHysteretic as i32)
-        .unwrap_err();
-    assert!(e.contains("contact_model = 3"), "{e}");
+    // The hysteretic soil is no item of the corner's contact models.
+    let e = m.set_integer(index("contact_model"), 3).unwrap_err();
+    assert!(e.contains("contact_model"), "{e}");
     m.set_integer(index("track"), 1).expect("the right track");
     assert_eq!(m.params().track, 1);
     // A rule on two parameters is checked when the run starts (either may be set first).

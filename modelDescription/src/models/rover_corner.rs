@@ -5,7 +5,7 @@
 //! the chassis). The wheel, soil and road rows are the quarter car's ([`super::wheel`]).
 
 use super::shared::{CORNER_ROAD_METHOD, ROAD_CLASS, display, si, unit};
-use super::wheel::{CONTACT_MODEL, LOAD_LAW, SOIL_PRESET, row};
+use super::wheel::{CORNER_CONTACT_MODEL, LOAD_LAW, SOIL_PRESET, row};
 use crate::table::*;
 
 /// The table.
@@ -29,7 +29,7 @@ pub const TABLE: ModelTable = ModelTable {
     log_categories: LOG_CATEGORIES,
     units: UNITS,
     enum_types: &[
-        &CONTACT_MODEL,
+        &CORNER_CONTACT_MODEL,
         &LOAD_LAW,
         &SOIL_PRESET,
         &CORNER_ROAD_METHOD,
@@ -94,7 +94,7 @@ pub const VARIABLES: &[Variable] = &[
     Variable::par_real("c", "N.s/m", 5753.0, "Suspension damping").min(0.0).max(1e7),
     row::G,
     // The contact and the soil.
-    row::CONTACT_MODEL,
+    Variable::par_enum("contact_model", "CornerContactModel", 2, "Contact model: rigid or soil (default soil)"),
     row::LOAD_LAW,
     row::SOIL_PRESET,
     row::KC,

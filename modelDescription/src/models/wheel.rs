@@ -11,22 +11,36 @@ pub const CONTACT_MODEL: EnumType = EnumType {
     name: "ContactModel",
     description: "Wheel-terrain contact model",
     items: &[
-        item(
-            "rigid",
-            1,
-            "Rigid wheel on a rigid road: road envelope and a stiff one-sided penalty contact (MODEL.md 3.1)",
-        ),
-        item(
-            "soil",
-            2,
-            "Point contact on deformable soil with a chosen load law (MODEL.md 2)",
-        ),
+        RIGID,
+        SOIL,
         item(
             "soil_hysteretic",
             3,
             "Deformable soil with plastic memory and elastic unloading: a 1-D node grid, loading, unloading, ruts (MODEL.md 3.2)",
         ),
     ],
+};
+
+/// The rigid contact, item of [`CONTACT_MODEL`] and [`CORNER_CONTACT_MODEL`].
+const RIGID: EnumItem = item(
+    "rigid",
+    1,
+    "Rigid wheel on a rigid road: road envelope and a stiff one-sided penalty contact (MODEL.md 3.1)",
+);
+/// The point soil contact, item of [`CONTACT_MODEL`] and [`CORNER_CONTACT_MODEL`].
+const SOIL: EnumItem = item(
+    "soil",
+    2,
+    "Point contact on deformable soil with a chosen load law (MODEL.md 2)",
+);
+
+/// `CornerContactModel`: the contacts of [`CONTACT_MODEL`] a rover corner provides, with the
+/// same values; not the hysteretic soil, whose node memory belongs to one wheel's path (a
+/// rear wheel does not run in the front wheel's rut).
+pub const CORNER_CONTACT_MODEL: EnumType = EnumType {
+    name: "CornerContactModel",
+    description: "Wheel-terrain contact model of a rover corner",
+    items: &[RIGID, SOIL],
 };
 
 /// `LoadLaw`: the load-sinkage law of the point soil contact, `Fz = F*sqrt(2r)*b*ks*z^(n+1/2)`.
