@@ -26,6 +26,7 @@ pub mod road_source;
 pub mod rover;
 pub mod scheme;
 pub mod simulation;
+pub mod table_params;
 pub mod terrain;
 pub mod terramechanics;
 

@@ -14,10 +14,10 @@ use crate::model_description::road_profile::{
 };
 use crate::params::{RoadMethod, V_LIMIT};
 use crate::road::{RoadClass, RoadSpectrum};
+use crate::table_params;
 use crate::terrain::ProfileRoad;
-use fmi2::export::instance::within_declared_bounds;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
-use model_description::table::{BaseKind, BaseType, Causality};
+use model_description::table::Causality;
 
 impl Params {
     /// The road spectrum of the chosen class (or the custom `Gd_n0` and `w`).
@@ -227,13 +227,7 @@ impl Model for RoadSource {
                 Ok(())
             }
             Causality::Parameter => {
-                let mut p = self.params.clone();
-                p.set_real(index, value);
-                match p.validate() {
-                    Err(e) if e.name == var.name => return Err(e.to_string()),
-                    _ => {}
-                }
-                self.params = p;
+                self.params = table_params::with_real(&self.params, index, value)?;
                 Ok(())
             }
             _ => Err(format!("'{}' cannot be set", var.name)),
@@ -241,16 +235,7 @@ impl Model for RoadSource {
     }
 
     fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
-        let var = &md::TABLE.variables[index];
-        let mut p = self.params.clone();
-        if !p.set_integer(index, value)? {
-            return Err(format!("'{}' cannot be set", var.name));
-        }
-        match p.validate() {
-            Err(e) if e.name == var.name => return Err(e.to_string()),
-            _ => {}
-        }
-        self.params = p;
+        self.params = table_params::with_integer(&self.params, index, value)?;
         Ok(())
     }
 
@@ -262,15 +247,7 @@ impl Model for RoadSource {
     }
 
     fn save(&self, w: &mut ByteWriter) {
-        for (i, v) in md::TABLE.variables.iter().enumerate() {
-            if v.causality != Causality::Parameter {
-                continue;
-            }
-            match v.kind() {
-                BaseKind::Real => w.f64(self.params.real(i).unwrap_or(0.0)),
-                _ => w.i64(i64::from(self.params.integer(i).unwrap_or(0))),
-            }
-        }
+        table_params::save(&self.params, w);
         w.f64(self.inputs.v);
         match &self.run {
             Some(run) => {
@@ -287,28 +264,7 @@ impl Model for RoadSource {
         experiment: Experiment,
         _running: bool,
     ) -> Result<Self, String> {
-        let mut params = Params::default();
-        for (i, v) in md::TABLE.variables.iter().enumerate() {
-            if v.causality != Causality::Parameter {
-                continue;
-            }
-            match v.base {
-                BaseType::Real => {
-                    let x = r.f64()?;
-                    if !x.is_finite() {
-                        return Err(format!("parameter {} = {x} is not finite", v.name));
-                    }
-                    within_declared_bounds(v, x)?;
-                    params.set_real(i, x);
-                }
-                _ => {
-                    let x = r.i64()?;
-                    let x = i32::try_from(x)
-                        .map_err(|_| format!("integer parameter {} = {x} out of range", v.name))?;
-                    params.set_integer(i, x)?;
-                }
-            }
-        }
+        let params: Params = table_params::load(r)?;
         let inputs = Inputs { v: r.f64()? };
         inputs.check_declared_ranges().map_err(|e| e.to_string())?;
         let mut source = RoadSource {

@@ -15,9 +15,10 @@ use crate::model_description::rover_corner::{
 };
 use crate::params::RoadMethod;
 use crate::params::V_LIMIT;
+use crate::table_params;
 use fmi2::export::instance::within_declared_bounds;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
-use model_description::table::{BaseKind, BaseType, Causality};
+use model_description::table::Causality;
 
 impl Params {
     /// The quarter car's parameters of this corner (its wheel, suspension, soil and road;
@@ -304,13 +305,7 @@ impl Model for CornerModel {
                 Ok(())
             }
             Causality::Parameter => {
-                let mut p = self.params.clone();
-                p.set_real(index, value);
-                match p.validate() {
-                    Err(e) if e.name == var.name => return Err(e.to_string()),
-                    _ => {}
-                }
-                self.params = p;
+                self.params = table_params::with_real(&self.params, index, value)?;
                 Ok(())
             }
             _ => Err(format!("'{}' cannot be set", var.name)),
@@ -318,16 +313,7 @@ impl Model for CornerModel {
     }
 
     fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
-        let var = &md::TABLE.variables[index];
-        let mut p = self.params.clone();
-        if !p.set_integer(index, value)? {
-            return Err(format!("'{}' cannot be set", var.name));
-        }
-        match p.validate() {
-            Err(e) if e.name == var.name => return Err(e.to_string()),
-            _ => {}
-        }
-        self.params = p;
+        self.params = table_params::with_integer(&self.params, index, value)?;
         Ok(())
     }
 
@@ -339,15 +325,7 @@ impl Model for CornerModel {
     }
 
     fn save(&self, w: &mut ByteWriter) {
-        for (i, v) in md::TABLE.variables.iter().enumerate() {
-            if v.causality != Causality::Parameter {
-                continue;
-            }
-            match v.kind() {
-                BaseKind::Real => w.f64(self.params.real(i).unwrap_or(0.0)),
-                _ => w.i64(i64::from(self.params.integer(i).unwrap_or(0))),
-            }
-        }
+        table_params::save(&self.params, w);
         let i = &self.inputs;
         for v in [i.z_a, i.v_a, i.v, i.q_ext, i.s] {
             w.f64(v);
@@ -373,28 +351,7 @@ impl Model for CornerModel {
         experiment: Experiment,
         _running: bool,
     ) -> Result<Self, String> {
-        let mut params = Params::default();
-        for (i, v) in md::TABLE.variables.iter().enumerate() {
-            if v.causality != Causality::Parameter {
-                continue;
-            }
-            match v.base {
-                BaseType::Real => {
-                    let x = r.f64()?;
-                    if !x.is_finite() {
-                        return Err(format!("parameter {} = {x} is not finite", v.name));
-                    }
-                    within_declared_bounds(v, x)?;
-                    params.set_real(i, x);
-                }
-                _ => {
-                    let x = r.i64()?;
-                    let x = i32::try_from(x)
-                        .map_err(|_| format!("integer parameter {} = {x} out of range", v.name))?;
-                    params.set_integer(i, x)?;
-                }
-            }
-        }
+        let params: Params = table_params::load(r)?;
         let inputs = Inputs {
             z_a: r.f64()?,
             v_a: r.f64()?,

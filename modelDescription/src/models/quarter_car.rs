@@ -53,16 +53,9 @@ pub const TABLE: ModelTable = ModelTable {
 };
 
 /// `<LogCategories>`, in declaration order.
-#[rustfmt::skip]
-pub const LOG_CATEGORIES: &[LogCategory] = &[
-    LogCategory { name: "logEvents", description: "Events: initialisation results (static sinkage, modes), tuning of k and c, resets" },
-    LogCategory { name: "logStatusWarning", description: "Calls returning fmi2Warning (e.g. an ignored invalid tolerance)" },
-    LogCategory { name: "logStatusDiscard", description: "Calls returning fmi2Discard (always delivered)" },
-    LogCategory { name: "logStatusError", description: "Calls returning fmi2Error (always delivered)" },
-    LogCategory { name: "logStatusFatal", description: "Calls returning fmi2Fatal (never returned by this FMU)" },
-    LogCategory { name: "logAll", description: "Every message" },
-    LogCategory { name: "logCalls", description: "Every FMI function call with the state it is called in" },
-];
+pub const LOG_CATEGORIES: &[LogCategory] = &super::shared::log_categories(
+    "Events: initialisation results (static sinkage, modes), tuning of k and c, resets",
+);
 
 use super::shared::{DEG_PER_RAD, display, si, unit};
 

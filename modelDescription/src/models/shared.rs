@@ -33,6 +33,22 @@ pub const fn si(kg: i32, m: i32, s: i32, rad: i32) -> Option<BaseUnit> {
     Some(BaseUnit::si(kg, m, s, rad))
 }
 
+/// The `<LogCategories>` every model of the workspace declares, in order: `logEvents` (with
+/// the model's own `events` description) and the status and call categories the generic FMI
+/// layer logs.
+#[rustfmt::skip]
+pub const fn log_categories(events: &'static str) -> [LogCategory; 7] {
+    [
+        LogCategory { name: "logEvents", description: events },
+        LogCategory { name: "logStatusWarning", description: "Calls returning fmi2Warning (e.g. an ignored invalid tolerance)" },
+        LogCategory { name: "logStatusDiscard", description: "Calls returning fmi2Discard (always delivered)" },
+        LogCategory { name: "logStatusError", description: "Calls returning fmi2Error (always delivered)" },
+        LogCategory { name: "logStatusFatal", description: "Calls returning fmi2Fatal (never returned by this FMU)" },
+        LogCategory { name: "logAll", description: "Every message" },
+        LogCategory { name: "logCalls", description: "Every FMI function call with the state it is called in" },
+    ]
+}
+
 /// An enumeration item.
 pub const fn item(name: &'static str, value: i32, description: &'static str) -> EnumItem {
     EnumItem {

@@ -8,8 +8,8 @@ use crate::model_description::rover_chassis::{
     self as md, BOOLEAN_INDEX, GUID, INTEGER_INDEX, Inputs, Outputs, Params, REAL_INDEX,
     VARIABLE_VRS,
 };
+use crate::table_params;
 use fmi2::export::codec::{ByteReader, ByteWriter};
-use fmi2::export::instance::within_declared_bounds;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
 use model_description::table::Causality;
 
@@ -151,16 +151,7 @@ impl Model for ChassisModel {
                 Ok(())
             }
             Causality::Parameter => {
-                let mut p = self.params;
-                p.set_real(index, value);
-                // Refused only by a rule about this parameter: a rule that also involves
-                // others (a seat beyond a shortened wheelbase) waits for the other values, and
-                // fmi2ExitInitializationMode refuses what still breaks one.
-                match p.validate() {
-                    Err(e) if e.name == var.name => return Err(e.to_string()),
-                    _ => {}
-                }
-                self.params = p;
+                self.params = table_params::with_real(&self.params, index, value)?;
                 Ok(())
             }
             _ => Err(format!("'{}' cannot be set", var.name)),
@@ -182,11 +173,7 @@ impl Model for ChassisModel {
     }
 
     fn save(&self, w: &mut ByteWriter) {
-        for (i, v) in md::TABLE.variables.iter().enumerate() {
-            if v.causality == Causality::Parameter {
-                w.f64(self.params.real(i).unwrap_or(0.0));
-            }
-        }
+        table_params::save(&self.params, w);
         for f in self.inputs.forces() {
             w.f64(f);
         }
@@ -204,18 +191,7 @@ impl Model for ChassisModel {
         experiment: Experiment,
         _running: bool,
     ) -> Result<Self, String> {
-        let mut params = Params::default();
-        for (i, v) in md::TABLE.variables.iter().enumerate() {
-            if v.causality != Causality::Parameter {
-                continue;
-            }
-            let x = r.f64()?;
-            if !x.is_finite() {
-                return Err(format!("parameter {} = {x} is not finite", v.name));
-            }
-            within_declared_bounds(v, x)?;
-            params.set_real(i, x);
-        }
+        let params: Params = table_params::load(r)?;
         let inputs = Inputs {
             f_fl: r.f64()?,
             f_fr: r.f64()?,

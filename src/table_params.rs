@@ -1,0 +1,178 @@
+//! The parameters of a model's table as the FMI models of the workspace's component FMUs
+//! handle them (RoadProfile, LunarRoverCorner, LunarRoverChassis): setting one with its own
+//! rules checked, and writing and reading them all in an FMU state, by the table's order.
+
+use crate::codec::{ByteReader, ByteWriter};
+use crate::error::ParamError;
+use fmi2::export::instance::within_declared_bounds;
+use model_description::table::{BaseKind, Causality, Variable};
+
+/// A model's generated `Params` (one field per parameter of its table, accessed by table
+/// index), with the model's validation.
+pub trait TableParams: Clone + Default {
+    /// The model's variables, in table order.
+    const VARIABLES: &'static [Variable];
+
+    /// The Real parameter at table index `index`.
+    fn real(&self, index: usize) -> Option<f64>;
+    /// The Integer or Enumeration parameter at table index `index`.
+    fn integer(&self, index: usize) -> Option<i32>;
+    /// Sets the Real parameter at `index`; false if there is none.
+    fn set_real(&mut self, index: usize, value: f64) -> bool;
+    /// Sets the Integer or Enumeration parameter at `index`; false if there is none, an error
+    /// for a value that is no item.
+    fn set_integer(&mut self, index: usize, value: i32) -> Result<bool, String>;
+    /// Checks every rule; the error names the parameter (or the rule's expression).
+    fn validate(&self) -> Result<(), ParamError>;
+}
+
+/// Implements [`TableParams`] for a generated `Params` of `$table`, with its `validate`.
+macro_rules! table_params {
+    ($params:ty, $table:expr) => {
+        impl $crate::table_params::TableParams for $params {
+            const VARIABLES: &'static [model_description::table::Variable] = $table.variables;
+
+            fn real(&self, index: usize) -> Option<f64> {
+                <$params>::real(self, index)
+            }
+
+            fn integer(&self, index: usize) -> Option<i32> {
+                <$params>::integer(self, index)
+            }
+
+            fn set_real(&mut self, index: usize, value: f64) -> bool {
+                <$params>::set_real(self, index, value)
+            }
+
+            fn set_integer(&mut self, index: usize, value: i32) -> Result<bool, String> {
+                <$params>::set_integer(self, index, value)
+            }
+
+            fn validate(&self) -> Result<(), $crate::error::ParamError> {
+                <$params>::validate(self)
+            }
+        }
+    };
+}
+
+/// Accepts `next` (the parameters with the one at `index` changed) unless a rule about that
+/// parameter refuses it: a rule that also involves others (`c1 + c2 < 1`, a seat beyond a
+/// shortened wheelbase) waits for their values, and fmi2ExitInitializationMode refuses what
+/// still breaks one.
+fn accept_unless_its_own_rule<P: TableParams>(next: P, index: usize) -> Result<P, String> {
+    match next.validate() {
+        Err(e) if e.name == P::VARIABLES[index].name => Err(e.to_string()),
+        _ => Ok(next),
+    }
+}
+
+/// `params` with the Real parameter at `index` set to `value` (see
+/// [`accept_unless_its_own_rule`]).
+pub fn with_real<P: TableParams>(params: &P, index: usize, value: f64) -> Result<P, String> {
+    let mut next = params.clone();
+    if !next.set_real(index, value) {
+        return Err(format!("'{}' cannot be set", P::VARIABLES[index].name));
+    }
+    accept_unless_its_own_rule(next, index)
+}
+
+/// `params` with the Integer or Enumeration parameter at `index` set to `value` (see
+/// [`accept_unless_its_own_rule`]).
+pub fn with_integer<P: TableParams>(params: &P, index: usize, value: i32) -> Result<P, String> {
+    let mut next = params.clone();
+    if !next.set_integer(index, value)? {
+        return Err(format!("'{}' cannot be set", P::VARIABLES[index].name));
+    }
+    accept_unless_its_own_rule(next, index)
+}
+
+/// Writes every parameter in table order (Reals as f64, Integers and Enumerations as i64).
+pub fn save<P: TableParams>(params: &P, w: &mut ByteWriter) {
+    for (i, v) in P::VARIABLES.iter().enumerate() {
+        if v.causality != Causality::Parameter {
+            continue;
+        }
+        match v.kind() {
+            BaseKind::Real => w.f64(params.real(i).unwrap_or(0.0)),
+            _ => w.i64(i64::from(params.integer(i).unwrap_or(0))),
+        }
+    }
+}
+
+/// Reads parameters written by [`save`]: each Real finite and within its declared range, each
+/// Integer an i32 and each Enumeration one of its items (the model's rules are checked when a
+/// run is restored from them).
+pub fn load<P: TableParams>(r: &mut ByteReader<'_>) -> Result<P, String> {
+    let mut params = P::default();
+    for (i, v) in P::VARIABLES.iter().enumerate() {
+        if v.causality != Causality::Parameter {
+            continue;
+        }
+        match v.kind() {
+            BaseKind::Real => {
+                let x = r.f64()?;
+                if !x.is_finite() {
+                    return Err(format!("parameter {} = {x} is not finite", v.name));
+                }
+                within_declared_bounds(v, x)?;
+                params.set_real(i, x);
+            }
+            _ => {
+                let x = r.i64()?;
+                let x = i32::try_from(x)
+                    .map_err(|_| format!("integer parameter {} = {x} out of range", v.name))?;
+                params.set_integer(i, x)?;
+            }
+        }
+    }
+    Ok(params)
+}
+
+table_params!(
+    crate::model_description::road_profile::Params,
+    crate::model_description::road_profile::TABLE
+);
+table_params!(
+    crate::model_description::rover_corner::Params,
+    crate::model_description::rover_corner::TABLE
+);
+table_params!(
+    crate::model_description::rover_chassis::Params,
+    crate::model_description::rover_chassis::TABLE
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model_description::rover_corner::{NAME_INDEX, Params};
+
+    fn index(name: &str) -> usize {
+        NAME_INDEX
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, i)| *i)
+            .expect("declared")
+    }
+
+    #[test]
+    fn parameters_round_trip_and_a_rule_refuses_only_its_own_parameter() {
+        let p = with_real(&Params::default(), index("x_offset"), -2.29).unwrap();
+        let p = with_integer(&p, index("track"), 1).unwrap();
+        let mut w = ByteWriter::new();
+        save(&p, &mut w);
+        let q: Params = load(&mut ByteReader::new(&w.buf)).unwrap();
+        assert_eq!(q.x_offset, -2.29);
+        assert_eq!(q.track, 1);
+        // track = 2 breaks the track's own rule; c1 = 0.9 breaks `c1 + c2 < 1`, a rule on two.
+        let e = with_integer(&p, index("track"), 2).unwrap_err();
+        assert!(e.contains("track = 2"), "{e}");
+        assert!(with_real(&p, index("c1"), 0.9).is_ok());
+        let e = with_real(&p, index("F"), 1.0).unwrap_err();
+        assert!(e.contains("'F' cannot be set"), "{e}");
+        // A Real outside its declared range in a saved state.
+        let mut bad = w.buf.clone();
+        bad[..8].copy_from_slice(&(-1.0f64).to_le_bytes());
+        let e = load::<Params>(&mut ByteReader::new(&bad)).unwrap_err();
+        assert!(e.contains('r'), "{e}");
+    }
+}
