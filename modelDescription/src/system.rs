@@ -6,8 +6,8 @@
 //! The SSD is written for the masters that read it: ecos (ecospy) matches the element names
 //! with their literal prefixes `ssd:`, `ssc:`, `ssv:`, wants `version="1.0"`, flat components
 //! under `ssd:Elements`, and applies an inline `ssv:ParameterSet` only when its `init` names the
-//! set; it sets no Enumeration (an Enumeration bound as `ssv:Integer` is accepted here, for the
-//! masters that set it with fmi2SetInteger, but ecos refuses it). fmpy's
+//! set; it sets no Enumeration, so an SSD binds none (a master here may still set one with
+//! fmi2SetInteger: [`System::check`] accepts an Integer value for it). fmpy's
 //! `simulate_ssp` validates the SSD against the SSP 1.0 schemas and takes the parameters as an
 //! argument (`component.variable`, matched by the component-name prefix: no component name may
 //! be the prefix of another, checked here).
@@ -15,8 +15,8 @@
 use crate::schema::{Causality, FmiModelDescription, VariableType};
 use std::fmt::Write;
 
-/// An SSD connector: (name, kind, SSC type, unit).
-type Connector<'a> = (&'a str, &'static str, &'static str, Option<String>);
+/// An SSD connector: (name, kind, SSC type).
+type Connector<'a> = (&'a str, &'static str, &'static str);
 
 /// A parameter value bound in the SSD.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -182,10 +182,10 @@ impl System {
                     Causality::Output => "output",
                     other => return Err(format!("{}.{n}: no connector for {other:?}", c.name)),
                 };
-                let (ty, unit) = match &v.value {
-                    VariableType::Real(r) => ("Real", r.unit.clone()),
-                    VariableType::Integer(_) => ("Integer", None),
-                    VariableType::Boolean(_) => ("Boolean", None),
+                let ty = match &v.value {
+                    VariableType::Real(_) => "Real",
+                    VariableType::Integer(_) => "Integer",
+                    VariableType::Boolean(_) => "Boolean",
                     other => {
                         return Err(format!(
                             "{}.{n}: no connector of type {}",
@@ -194,15 +194,29 @@ impl System {
                         ));
                     }
                 };
-                Ok((n, kind, ty, unit))
+                Ok((n, kind, ty))
             })
             .collect()
     }
 
-    /// The `SystemStructure.ssd` of the system (checked first), with the FMUs at
+    /// The `SystemStructure.ssd` of the system (checked first, and no Enumeration bound: ecos
+    /// sets none, and SSP would want `ssv:Enumeration` by item name), with the FMUs at
     /// `resources/<identifier>.fmu`.
     pub fn ssd(&self, descriptions: &[(&str, FmiModelDescription)]) -> Result<String, String> {
         self.check(descriptions)?;
+        for c in &self.components {
+            let d = description(descriptions, c.identifier)?;
+            for (name, _) in c.parameter_sets.iter().flat_map(|(_, p)| p) {
+                if let Some((_, v)) = d.variable(name)
+                    && matches!(v.value, VariableType::Enumeration(_))
+                {
+                    return Err(format!(
+                        "{}.{name} is an Enumeration: it cannot be bound in the SSD",
+                        c.name
+                    ));
+                }
+            }
+        }
         let mut o = String::new();
         let e = xml_escape;
         let _ = writeln!(o, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -222,13 +236,12 @@ impl System {
                 e(c.identifier)
             );
             let _ = writeln!(o, "        <ssd:Connectors>");
-            for (name, kind, ty, unit) in self.connectors(c, d)? {
-                let unit = unit
-                    .map(|u| format!(r#" unit="{}""#, e(&u)))
-                    .unwrap_or_default();
+            // No unit attribute: it would have to reference an `ssd:Units` definition, and the
+            // FMUs' model descriptions already declare every unit.
+            for (name, kind, ty) in self.connectors(c, d)? {
                 let _ = writeln!(
                     o,
-                    r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}{unit}/></ssd:Connector>"#,
+                    r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#,
                     e(name)
                 );
             }

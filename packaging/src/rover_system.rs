@@ -8,18 +8,31 @@
 use crate::{Paths, fmu_zip, svg, unpack};
 use fmi2_importer::FmuLibrary;
 use fmi2_importer::master::{LoadedFmu, Master};
-use lunar_rover::rover::body::{Body, PITCH, ROLL};
+use lunar_rover::rover::body::{PITCH, ROLL};
 use lunar_rover::rover::system::{
-    CHASSIS, CHASSIS_IDENTIFIER, CORNER_IDENTIFIER, DECOUPLED_SET, PARAMETER_SET, RoverSetup,
+    CHASSIS, CHASSIS_IDENTIFIER, CORNER_IDENTIFIER, PARAMETER_SET, RoverSetup,
 };
 use lunar_rover::rover::{Rover, body_state};
 use model_description::schema::FmiModelDescription;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Where the SSP is written.
-pub fn ssp_path(paths: &Paths) -> PathBuf {
-    paths.target.join("fmu").join("LunarRover.ssp")
+/// The two SSPs packaging writes: the default rover, and the same with the decoupled body
+/// (`Body::decoupled`): (file stem, label of its reference columns).
+pub const VARIANTS: [(&str, &str); 2] = [
+    ("LunarRover", "rover"),
+    ("LunarRover_decoupled", "rover_decoupled"),
+];
+
+/// The setup of variant `k` of [`VARIANTS`].
+pub fn variant(k: usize) -> RoverSetup {
+    let setup = RoverSetup::default();
+    if k == 0 { setup } else { setup.decoupled() }
+}
+
+/// Where the SSP of variant `stem` is written.
+pub fn ssp_path(paths: &Paths, stem: &str) -> PathBuf {
+    paths.target.join("fmu").join(format!("{stem}.ssp"))
 }
 
 /// The model description inside the FMU at `fmu`.
@@ -40,7 +53,7 @@ pub fn write_ssp(
         .iter()
         .map(|(id, p)| description_of(p).map(|d| (*id, d)))
         .collect::<Result<Vec<_>, String>>()?;
-    let ssd = setup.system().ssd(&descriptions)?;
+    let ssd = setup.system()?.ssd(&descriptions)?;
     let mut entries = vec![fmu_zip::Entry {
         name: "SystemStructure.ssd".into(),
         data: ssd.into_bytes(),
@@ -54,53 +67,57 @@ pub fn write_ssp(
     fmu_zip::write_zip_checked(path, &entries)
 }
 
-/// Where the monolithic reference of the SSP's parameter sets is written.
+/// Where the monolithic reference of the SSPs is written.
 pub fn reference_path(paths: &Paths) -> PathBuf {
     paths.target.join("fmu").join("LunarRover_reference.csv")
 }
 
-/// Writes the monolithic rover's heave (m), pitch and roll (rad) for both parameter sets of
-/// the SSP ([`PARAMETER_SET`] and [`DECOUPLED_SET`]) to `path` as CSV, every 10 ms to the
-/// setup's stop time: what a master of `LunarRover.ssp` is checked against.
-pub fn write_reference(path: &Path, setup: &RoverSetup) -> Result<(), String> {
-    let decoupled = RoverSetup {
-        body: Body::decoupled(setup.body.mass),
-        ..setup.clone()
-    };
+/// Writes the monolithic rover's heave (m), pitch and roll (rad) of both [`VARIANTS`] to
+/// `path` as CSV (columns `heave_<label>`, ...), every 10 ms to the setups' stop time: what a
+/// master of the SSPs is checked against.
+pub fn write_reference(path: &Path) -> Result<(), String> {
     let every = 0.01;
-    let (a, _) = monolithic(setup, setup.stop, every)?;
-    let (b, _) = monolithic(&decoupled, setup.stop, every)?;
-    let mut csv = format!(
-        "time,heave_{PARAMETER_SET},pitch_{PARAMETER_SET},roll_{PARAMETER_SET},heave_{DECOUPLED_SET},pitch_{DECOUPLED_SET},roll_{DECOUPLED_SET}\n"
-    );
-    for (k, t) in a.t.iter().enumerate() {
-        let (x, y) = (a.hpr[k], b.hpr[k]);
-        csv.push_str(&format!(
-            "{t:?},{:?},{:?},{:?},{:?},{:?},{:?}\n",
-            x[0], x[1], x[2], y[0], y[1], y[2]
-        ));
+    let runs = (0..VARIANTS.len())
+        .map(|k| {
+            let setup = variant(k);
+            monolithic(&setup, setup.stop, every).map(|(m, _)| m)
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let mut csv = String::from("time");
+    for (_, label) in VARIANTS {
+        csv.push_str(&format!(",heave_{label},pitch_{label},roll_{label}"));
+    }
+    csv.push('\n');
+    for (k, t) in runs[0].t.iter().enumerate() {
+        csv.push_str(&format!("{t:?}"));
+        for m in &runs {
+            let x = m.hpr[k];
+            csv.push_str(&format!(",{:?},{:?},{:?}", x[0], x[1], x[2]));
+        }
+        csv.push('\n');
     }
     std::fs::write(path, csv).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// Builds `LunarRover.ssp` of the default setup from the FMUs at `chassis` and `corner`, and
-/// its monolithic reference; returns the SSP's path.
-pub fn build(paths: &Paths, chassis: &Path, corner: &Path) -> Result<PathBuf, String> {
-    let setup = RoverSetup::default();
-    let ssp = ssp_path(paths);
-    write_ssp(
-        &ssp,
-        &setup,
-        &[
-            (CHASSIS_IDENTIFIER, chassis.to_path_buf()),
-            (CORNER_IDENTIFIER, corner.to_path_buf()),
-        ],
-    )?;
+/// Builds the SSPs of [`VARIANTS`] from the FMUs at `chassis` and `corner`, and their
+/// monolithic reference.
+pub fn build(paths: &Paths, chassis: &Path, corner: &Path) -> Result<(), String> {
+    for (k, (stem, _)) in VARIANTS.iter().enumerate() {
+        let ssp = ssp_path(paths, stem);
+        write_ssp(
+            &ssp,
+            &variant(k),
+            &[
+                (CHASSIS_IDENTIFIER, chassis.to_path_buf()),
+                (CORNER_IDENTIFIER, corner.to_path_buf()),
+            ],
+        )?;
+        println!("ssp: {}", ssp.display());
+    }
     let reference = reference_path(paths);
-    write_reference(&reference, &setup)?;
-    println!("ssp: {}", ssp.display());
+    write_reference(&reference)?;
     println!("reference: {}", reference.display());
-    Ok(ssp)
+    Ok(())
 }
 
 /// An unpacked FMU, loaded.
@@ -209,14 +226,13 @@ pub fn monolithic(setup: &RoverSetup, stop: f64, every: f64) -> Result<(Motion, 
     Ok((m, clock.elapsed().as_secs_f64()))
 }
 
-/// The system of `setup` with its parameter set `set` run by the Jacobi master with
-/// communication step `step` to `stop`, sampled every `every` s (a multiple of `step`);
-/// returns the motion and the wall-clock seconds. A run whose motion exceeds 1 m or 1 rad
-/// (the coupling unstable at this step) is an error.
+/// The system of `setup` run by the Jacobi master with communication step `step` to `stop`,
+/// sampled every `every` s (a multiple of `step`); returns the motion and the wall-clock
+/// seconds. A run whose motion exceeds 1 m or 1 rad (the coupling unstable at this step) is
+/// an error.
 pub fn cosimulate(
     fmus: &[Unpacked],
     setup: &RoverSetup,
-    set: &str,
     step: f64,
     stop: f64,
     every: f64,
@@ -230,11 +246,11 @@ pub fn cosimulate(
             resources: u.resources.clone(),
         })
         .collect();
-    let system = setup.system();
+    let system = setup.system()?;
     let per = (every / step).round() as usize;
     let n = (stop / every).round() as usize;
     let clock = Instant::now();
-    let mut master = Master::new(&system, &loaded, set, 0.0)?;
+    let mut master = Master::new(&system, &loaded, PARAMETER_SET, 0.0)?;
     let mut m = Motion::default();
     for k in 1..=n {
         for _ in 0..per {
@@ -262,12 +278,11 @@ pub fn cosimulate(
 /// and roll relative to the reference's peak-to-peak.
 pub type Row = (f64, [f64; 3]);
 
-/// The system of `setup` with its parameter set `set` at each communication step of `steps`
-/// against the monolithic `reference`, sampled every `every` s.
+/// The system of `setup` at each communication step of `steps` against the monolithic
+/// `reference`, sampled every `every` s.
 pub fn convergence(
     fmus: &[Unpacked],
     setup: &RoverSetup,
-    set: &str,
     reference: &Motion,
     steps: &[f64],
     stop: f64,
@@ -276,7 +291,7 @@ pub fn convergence(
     steps
         .iter()
         .map(|&h| {
-            let (m, _) = cosimulate(fmus, setup, set, h, stop, every)?;
+            let (m, _) = cosimulate(fmus, setup, h, stop, every)?;
             Ok((h, m.error_against(reference)?))
         })
         .collect()
@@ -378,7 +393,7 @@ pub fn rover_cmd(
     let fmus = load_fmus(paths, chassis_fmu, corner_fmu)?;
     let every = 0.01;
     let (reference, mono_wall) = monolithic(&setup, stop, every)?;
-    let (system, system_wall) = cosimulate(&fmus, &setup, PARAMETER_SET, 0.001, stop, every)?;
+    let (system, system_wall) = cosimulate(&fmus, &setup, 0.001, stop, every)?;
     println!(
         "speed: the 5 FMUs at 1 ms steps {:.1} simulated s per s, the monolithic rover (RK4 at {} ms) {:.1} (ratio {:.2})",
         stop / system_wall,
@@ -386,37 +401,24 @@ pub fn rover_cmd(
         stop / mono_wall,
         mono_wall / system_wall
     );
-    let decoupled = RoverSetup {
-        body: Body::decoupled(setup.body.mass),
-        ..setup.clone()
-    };
+    let decoupled = setup.decoupled();
     let (dref, _) = monolithic(&decoupled, stop, every)?;
-    let held = RoverSetup {
-        force_prediction: false,
-        ..setup.clone()
-    };
-    for (title, s, set, r) in [
+    let held = setup.with_force_prediction(false);
+    for (title, s, r) in [
+        ("LRV-class body (LunarRover.ssp)", setup.clone(), &reference),
         (
-            "LRV-class body (the SSP's set rover)",
-            &setup,
-            PARAMETER_SET,
-            &reference,
-        ),
-        (
-            "decoupled body (the SSP's set rover_decoupled)",
-            &setup,
-            DECOUPLED_SET,
+            "decoupled body (LunarRover_decoupled.ssp)",
+            decoupled.clone(),
             &dref,
         ),
         (
             "LRV-class body, forces held (k_coupling = c_coupling = 0)",
-            &held,
-            PARAMETER_SET,
+            held.clone(),
             &reference,
         ),
-        ("decoupled body, forces held", &held, DECOUPLED_SET, &dref),
+        ("decoupled body, forces held", held.decoupled(), &dref),
     ] {
-        match convergence(&fmus, s, set, r, &TABLE_STEPS, stop, every) {
+        match convergence(&fmus, &s, r, &TABLE_STEPS, stop, every) {
             Ok(rows) => print!("{}", table_text(&format!("{title}, {stop} s:"), &rows)),
             Err(e) => println!("{title}: {e}"),
         }
@@ -493,21 +495,20 @@ mod tests {
             stop,
             ..RoverSetup::default()
         };
-        let decoupled = RoverSetup {
-            body: Body::decoupled(setup.body.mass),
-            ..setup.clone()
-        };
-        for (set, steps, reference_setup, bound) in [
-            (DECOUPLED_SET, &DECOUPLED_STEPS[..], &decoupled, 0.015),
-            (PARAMETER_SET, &LRV_STEPS[..], &setup, 0.03),
+        let decoupled = setup.decoupled();
+        // Bounds at the smallest step: about 1.5 times what was measured.
+        for (set, steps, s, bound) in [
+            (
+                "decoupled",
+                &DECOUPLED_STEPS[..],
+                &decoupled,
+                [0.018, 0.014, 0.011],
+            ),
+            ("LRV-class", &LRV_STEPS[..], &setup, [0.009, 0.017, 0.019]),
         ] {
-            let (reference, _) = monolithic(reference_setup, stop, 0.01).expect("monolithic");
-            let rows = convergence(fmus(), &setup, set, &reference, steps, stop, 0.01)
-                .expect("system runs");
-            eprint!(
-                "{}",
-                table_text(&format!("parameter set {set}, {stop} s:"), &rows)
-            );
+            let (reference, _) = monolithic(s, stop, 0.01).expect("monolithic");
+            let rows = convergence(fmus(), s, &reference, steps, stop, 0.01).expect("system runs");
+            eprint!("{}", table_text(&format!("{set} body, {stop} s:"), &rows));
             for w in rows.windows(2) {
                 for j in 0..3 {
                     assert!(w[1].1[j] < w[0].1[j], "{set}: the error grew: {rows:?}");
@@ -516,34 +517,31 @@ mod tests {
             let order = observed_order(&rows);
             assert!(order.iter().all(|p| *p > 0.9), "{set}: order {order:?}");
             let (h, last) = rows[rows.len() - 1];
-            assert!(last.iter().all(|e| *e < bound), "{set}: {last:?} at {h} s");
+            assert!(
+                last.iter().zip(bound).all(|(e, b)| *e < b),
+                "{set}: {last:?} at {h} s (bounds {bound:?})"
+            );
         }
     }
 
     #[test]
     fn held_forces_are_unstable_at_10_ms_with_the_light_lrv_body_and_the_prediction_is_not() {
         // The roll mode's 25 kg per corner on the 5753 N*s/m damper: c*h/m = 2.3 > 2.
-        let held = RoverSetup {
-            force_prediction: false,
-            ..RoverSetup::default()
-        };
-        let e = cosimulate(fmus(), &held, PARAMETER_SET, 0.01, 10.0, 0.01).unwrap_err();
+        let held = RoverSetup::default().with_force_prediction(false);
+        let e = cosimulate(fmus(), &held, 0.01, 10.0, 0.01).unwrap_err();
         assert!(e.contains("unstable at a 0.01 s communication step"), "{e}");
-        let (m, _) = cosimulate(
-            fmus(),
-            &RoverSetup::default(),
-            PARAMETER_SET,
-            0.01,
-            10.0,
-            0.01,
-        )
-        .expect("stable with the force prediction");
-        assert_eq!(m.t.len(), 1000);
+        let setup = RoverSetup::default();
+        let (m, _) =
+            cosimulate(fmus(), &setup, 0.01, 10.0, 0.01).expect("stable with the prediction");
+        // Bounded, but far from the monolithic rover at this step (the README's table).
+        let (reference, _) = monolithic(&setup, 10.0, 0.01).expect("monolithic");
+        let e = m.error_against(&reference).expect("same samples");
+        assert!(e.iter().all(|x| *x < 1.0), "{e:?}");
     }
 
     #[test]
     fn the_start_is_the_exact_static_equilibrium_and_standing_still_stays_there() {
-        let mut system = RoverSetup::default().system();
+        let mut system = RoverSetup::default().system().expect("system");
         for c in &mut system.components[1..] {
             c.parameter_sets[0]
                 .1
@@ -581,7 +579,7 @@ mod tests {
     fn a_bump_under_one_wheel_lifts_that_corner_first() {
         // Every corner on a flat external road; a 30 mm half-sine 0.5 m long under the front
         // left wheel only.
-        let mut system = RoverSetup::default().system();
+        let mut system = RoverSetup::default().system().expect("system");
         for c in &mut system.components[1..] {
             c.parameter_sets[0]
                 .1
@@ -618,6 +616,11 @@ mod tests {
             lunar_rover::rover::CORNERS[i]
         );
         assert!(rises[1..].iter().all(|r| *r < rises[0]), "{rises:?}");
-        assert!(t > x0 / 3.0, "the bump is reached at X = {x0} m: {t} s");
+        // The wheel reaches the bump at X = x0 after x0 / v.
+        let reach = x0 / lunar_rover::model_description::rover_corner::Inputs::default().v;
+        assert!(
+            t > 0.9 * reach && t < reach + 0.2,
+            "the bump is reached at {reach} s: {t} s"
+        );
     }
 }

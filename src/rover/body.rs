@@ -82,18 +82,16 @@ impl Default for Body {
 }
 
 impl Body {
-    /// The LRV-class geometry with mass `mass` and the inertias that make each corner move as
-    /// a quarter car of sprung mass `mass / 4` when the left and right roads are the same:
+    /// The same mass and geometry with the inertias that make each corner move as a quarter
+    /// car of sprung mass `mass / 4` when the left and right roads are the same:
     /// `mass*(wheelbase/2)^2` and `mass*(track/2)^2` (then a corner force without a warp part,
     /// `f_FL - f_FR - f_RL + f_RR = 0`, accelerates its own corner only, as `mass/4`).
-    pub fn decoupled(mass: f64) -> Body {
-        let (wheelbase, track) = (LRV_WHEELBASE, LRV_TRACK);
+    pub fn decoupled(&self) -> Body {
+        let (m, a, b) = (self.mass, self.wheelbase / 2.0, self.track / 2.0);
         Body {
-            mass,
-            pitch_inertia: mass * (wheelbase / 2.0) * (wheelbase / 2.0),
-            roll_inertia: mass * (track / 2.0) * (track / 2.0),
-            wheelbase,
-            track,
+            pitch_inertia: m * a * a,
+            roll_inertia: m * b * b,
+            ..*self
         }
     }
 
@@ -207,7 +205,7 @@ mod tests {
 
     #[test]
     fn the_decoupled_body_moves_each_corner_by_its_own_force_only() {
-        let body = Body::decoupled(600.0);
+        let body = Body::default().decoupled();
         // Any forces without a warp part (f_FL - f_FR - f_RL + f_RR = 0: a rigid body on four
         // points has three degrees of freedom), such as those of identical left and right roads.
         let f = [30.0, -10.0, 5.0, -35.0];

@@ -70,22 +70,23 @@ pub struct Corner {
     static_height: f64,
     /// The static sinkage (the rigid contact's static penetration), m.
     static_sinkage: f64,
-    /// The external road height it was set up on, m.
-    start_q_ext: f64,
+    /// The external road height (m) and the slip it was set up with.
+    start_inputs: (f64, f64),
 }
 
 impl Corner {
     /// The corner of `params` (the quarter car's; `m1` is the corner's static share of the
     /// sprung mass, `x_start` the vehicle's start position) at `x_offset` m from the
-    /// vehicle's reference point on `track`, set up at its static equilibrium (on the external
-    /// road height `q_ext` m with road method `External`). The hysteretic soil and the time
+    /// vehicle's reference point on `track`, set up at its static equilibrium under the start
+    /// inputs (`q_ext` m: the external road height with road method `External`; `slip`: the
+    /// wheel slip, which the Wong-Reece load laws' sinkage depends on). The hysteretic soil and the time
     /// filter road are refused: the first keeps a node memory per wheel that the rover's
     /// corners would not share, the second draws white noise per time step.
     pub fn new(
         params: &Params,
         x_offset: f64,
         track: Track,
-        q_ext: f64,
+        (q_ext, slip): (f64, f64),
     ) -> Result<Corner, SimError> {
         params.validate()?;
         if params.contact_model == ContactModel::SoilHysteretic
@@ -96,8 +97,10 @@ impl Corner {
                     .into(),
             ));
         }
-        if !q_ext.is_finite() {
-            return Err(SimError::Step(format!("q_ext = {q_ext} (allowed: finite)")));
+        if !(q_ext.is_finite() && slip.abs() <= 1.0) {
+            return Err(SimError::Step(format!(
+                "q_ext = {q_ext} m, s = {slip} (allowed: finite, |s| <= 1)"
+            )));
         }
         if !x_offset.is_finite() {
             return Err(SimError::Step(format!(
@@ -119,7 +122,7 @@ impl Corner {
             x_offset,
             static_height: 0.0,
             static_sinkage: 0.0,
-            start_q_ext: q_ext,
+            start_inputs: (q_ext, slip),
             params,
         };
         (corner.static_height, corner.static_sinkage) = corner.settle()?;
@@ -140,7 +143,7 @@ impl Corner {
             Contact::Soil { wheel, .. } => {
                 let g = self.terrain.ground(x, 0.0, 0.0, &self.grid);
                 let z0 = wheel
-                    .static_sinkage(load, 0.0)
+                    .static_sinkage(load, self.start_inputs.1)
                     .map_err(SimError::Equilibrium)?;
                 (g.height, z0)
             }
@@ -174,9 +177,10 @@ impl Corner {
         self.static_sinkage
     }
 
-    /// The external road height the corner was set up on (road method `External`), m.
-    pub fn start_road_input(&self) -> f64 {
-        self.start_q_ext
+    /// The start inputs the corner was set up with: the external road height (road method
+    /// `External`), m, and the slip.
+    pub fn start_inputs(&self) -> (f64, f64) {
+        self.start_inputs
     }
 
     /// The wheel's static contact load `(m1 + m2)*g`, N.

@@ -62,6 +62,8 @@ impl Params {
             dx_road: self.dx_road,
             n00: self.n00,
             h_max: self.h_max,
+            // The hysteretic soil's node spacing, unused by a corner, within its rule r/4.
+            dx_soil: crate::params::Params::default().dx_soil.min(self.r / 4.0),
             ..crate::params::Params::default()
         }
     }
@@ -87,12 +89,12 @@ impl Params {
         self.quarter_car().validate()
     }
 
-    /// The corner of these parameters, set up at its static equilibrium on the external road
-    /// height `q_ext` m (road method external).
-    pub fn corner(&self, q_ext: f64) -> Result<Corner, SimError> {
+    /// The corner of these parameters, set up at its static equilibrium under the start
+    /// inputs (`q_ext` m, the external road height; the slip).
+    pub fn corner(&self, start_inputs: (f64, f64)) -> Result<Corner, SimError> {
         self.validate()?;
         let track = self.wheel_track()?;
-        Corner::new(&self.quarter_car(), self.x_offset, track, q_ext)
+        Corner::new(&self.quarter_car(), self.x_offset, track, start_inputs)
     }
 }
 
@@ -182,7 +184,7 @@ impl CornerModel {
     fn trial_run(&self) -> Result<CornerRun, String> {
         let corner = self
             .params
-            .corner(self.inputs.q_ext)
+            .corner((self.inputs.q_ext, self.inputs.s))
             .map_err(|e| format!("values are not available with the current parameters: {e}"))?;
         CornerRun::start(corner, 0.0).map_err(|e| e.to_string())
     }
@@ -223,7 +225,7 @@ impl Model for CornerModel {
     fn initialize(&mut self, start: f64, _interface: Interface) -> Result<String, String> {
         let corner = self
             .params
-            .corner(self.inputs.q_ext)
+            .corner((self.inputs.q_ext, self.inputs.s))
             .map_err(|e| e.to_string())?;
         let mut run = CornerRun::start(corner, start).map_err(|e| e.to_string())?;
         outputs_of(&mut run, &self.inputs)?;
@@ -256,8 +258,8 @@ impl Model for CornerModel {
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let inputs = self.inputs;
         let run = self.run.as_mut().ok_or("no run (internal error)")?;
-        let mut next = run.clone();
-        next.advance(h, &run_inputs(&inputs))
+        let mut next = run
+            .advanced(h, &run_inputs(&inputs))
             .map_err(|e| e.to_string())?;
         outputs_of(&mut next, &inputs)?;
         *run = next;
@@ -298,8 +300,10 @@ impl Model for CornerModel {
                 let mut inputs = self.inputs;
                 inputs.set_real(index, value);
                 inputs.check_declared_ranges().map_err(|e| e.to_string())?;
+                // Every evaluation sets the road input first: evaluating the run in place
+                // leaves nothing of a refused value.
                 if let Some(run) = &mut self.run {
-                    outputs_of(&mut run.clone(), &inputs)?;
+                    outputs_of(run, &inputs)?;
                 }
                 self.inputs = inputs;
                 Ok(())
@@ -333,7 +337,9 @@ impl Model for CornerModel {
         match &self.run {
             Some(run) => {
                 w.u32(1);
-                w.f64(run.corner().start_road_input());
+                let (q_ext, slip) = run.corner().start_inputs();
+                w.f64(q_ext);
+                w.f64(slip);
                 w.f64(run.time());
                 for v in run.state() {
                     w.f64(*v);
@@ -366,9 +372,17 @@ impl Model for CornerModel {
             run: None,
         };
         match r.u32()? {
-            0 => {}
+            // Before the run: parameters the setters could have left (a rule on two of them,
+            // such as c1 + c2 < 1, may still be broken: initialisation refuses it).
+            0 => {
+                model
+                    .params
+                    .wheel_track()
+                    .map_err(|e| format!("it is no state of this model: {e}"))?;
+            }
             1 => {
                 let start_q_ext = r.f64()?;
+                let start_slip = r.f64()?;
                 let t = r.f64()?;
                 let mut x = [0.0; STATES];
                 for v in &mut x {
@@ -382,9 +396,12 @@ impl Model for CornerModel {
                     .ok_or("no input q_ext (internal error)")?;
                 within_declared_bounds(q_ext, start_q_ext)
                     .map_err(|e| format!("the start's road height: {e}"))?;
+                if start_slip.is_nan() || start_slip.abs() > 1.0 {
+                    return Err(format!("the start's slip {start_slip} (allowed: |s| <= 1)"));
+                }
                 let corner = model
                     .params
-                    .corner(start_q_ext)
+                    .corner((start_q_ext, start_slip))
                     .map_err(|e| e.to_string())?;
                 // The distance a run can have reached: a master cannot make the corner
                 // generate road without bound.

@@ -25,6 +25,9 @@ const I_Z2: usize = 6;
 const I_AIR: usize = 7;
 /// Length of the state.
 pub const STATES: usize = 8;
+/// Most RK4 sub-steps one communication step may take (a step of minutes at `h_max` = 1 us
+/// would otherwise hold the master for hours).
+pub const MAX_SUBSTEPS: f64 = 1e7;
 
 /// The run's state: `[y2, v2, X, int Fz, int Fz^2, int d^2, int max(z,0)^2, t_air]`.
 pub type CornerState = [f64; STATES];
@@ -132,7 +135,10 @@ impl CornerRun {
     }
 
     /// A run restored from its parts (an FMU state): the time, the state and the peaks.
-    /// Checks that each is finite and that the time is not before the start.
+    /// Checks what a run can be in: `h_max` within the RK4 bound, every value finite, the
+    /// time not before the start, the integrals of squares and the time airborne not negative
+    /// and the latter not beyond the elapsed time, the wheel within 10 m of its static height
+    /// and moving at under 1000 m/s, and one sub-step from it finite.
     pub fn restore(
         corner: Corner,
         start: f64,
@@ -140,6 +146,7 @@ impl CornerRun {
         x: CornerState,
         (d_peak, z_peak): (f64, f64),
     ) -> Result<CornerRun, String> {
+        check_step(&corner).map_err(|e| e.to_string())?;
         if !(t.is_finite() && t >= start) {
             return Err(format!("time {t} s (allowed: finite, at least {start} s)"));
         }
@@ -157,14 +164,40 @@ impl CornerRun {
                 "peaks {d_peak} m and {z_peak} m (allowed: finite, >= 0)"
             ));
         }
-        Ok(CornerRun {
+        let elapsed = t - start;
+        if x[I_AIR] > elapsed * (1.0 + 1e-9) + 1e-12 {
+            return Err(format!(
+                "time airborne {} s after {elapsed} s (allowed: at most the elapsed time)",
+                x[I_AIR]
+            ));
+        }
+        let rise = x[Y2] - corner.static_height();
+        if !(rise.abs() <= 10.0 && x[V2].abs() <= 1000.0) {
+            return Err(format!(
+                "the wheel {rise} m from its static height at {} m/s (allowed: within 10 m, under 1000 m/s)",
+                x[V2]
+            ));
+        }
+        let run = CornerRun {
             corner,
             start,
             t,
             x,
             d_peak,
             z_peak,
-        })
+        };
+        let mut trial = run.clone();
+        let u = CornerInputs {
+            z_a: 0.0,
+            v_a: 0.0,
+            v: 0.0,
+            q_ext: trial.corner.start_inputs().0,
+            s: 0.0,
+        };
+        trial
+            .advance(run.corner.params().h_max, &u)
+            .map_err(|e| format!("a sub-step from it fails: {e}"))?;
+        Ok(run)
     }
 
     /// The right-hand side at `t`, `x` under `u`: writes dx/dt, returns the evaluation.
@@ -204,19 +237,29 @@ impl CornerRun {
         self.derivatives(self.t, &x, u, &mut dx)
     }
 
-    /// Advances by `h` s under the inputs `u` held, in `ceil(h / h_max)` equal RK4 sub-steps.
-    /// On error (a value that is not finite) the run is unchanged.
+    /// Advances by `h` s under the inputs `u` held (see [`CornerRun::advanced`]). On error the
+    /// run is unchanged.
     pub fn advance(&mut self, h: f64, u: &CornerInputs) -> Result<(), SimError> {
+        *self = self.advanced(h, u)?;
+        Ok(())
+    }
+
+    /// The run advanced by `h` s under the inputs `u` held, in `ceil(h / h_max)` equal RK4
+    /// sub-steps (a step within a millionth of a whole number of `h_max` takes that number,
+    /// as the chassis does); an error for a value that is not finite or a step of more than
+    /// [`MAX_SUBSTEPS`].
+    pub fn advanced(&self, h: f64, u: &CornerInputs) -> Result<CornerRun, SimError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(SimError::Step(format!("step {h} s (allowed: finite, > 0)")));
         }
-        let n = (h / self.corner.params().h_max).ceil().max(1.0);
-        if n > 1e9 {
+        let h_max = self.corner.params().h_max;
+        if h / h_max > MAX_SUBSTEPS {
             return Err(SimError::Step(format!(
-                "step {h} s needs {n} sub-steps of at most h_max (allowed: at most 1e9)"
+                "step {h} s needs {:.3e} sub-steps of at most h_max = {h_max} s (allowed: at most {MAX_SUBSTEPS:e})",
+                h / h_max
             )));
         }
-        let n = n as u64;
+        let n = super::chassis::substeps(h, h_max);
         let sub = h / n as f64;
         let mut trial = self.clone();
         trial.corner.set_road_input(u.q_ext);
@@ -234,8 +277,7 @@ impl CornerRun {
                 trial.x[j], self.t
             )));
         }
-        *self = trial;
-        Ok(())
+        Ok(trial)
     }
 
     /// One classical RK4 step of `h` from `t`.
@@ -294,7 +336,12 @@ fn check_step(corner: &Corner) -> Result<(), SimError> {
         _ => {
             let wheel = crate::contact::wheel_soil(p);
             let z0 = corner.static_sinkage();
-            (wheel.vertical_load_and_stiffness(z0, 0.0).1, p.c_s)
+            (
+                wheel
+                    .vertical_load_and_stiffness(z0, corner.start_inputs().1)
+                    .1,
+                p.c_s,
+            )
         }
     };
     let lambda = (p.c + c_contact) / p.m2 + ((p.k + k_contact) / p.m2).sqrt();

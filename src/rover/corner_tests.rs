@@ -20,7 +20,11 @@ fn held(z_a: f64, v_a: f64) -> CornerInputs {
 }
 
 fn run(p: &Params, x_offset: f64, track: Track) -> CornerRun {
-    CornerRun::start(Corner::new(p, x_offset, track, 0.0).expect("corner"), 0.0).expect("run")
+    CornerRun::start(
+        Corner::new(p, x_offset, track, (0.0, 0.0)).expect("corner"),
+        0.0,
+    )
+    .expect("run")
 }
 
 fn index(name: &str) -> usize {
@@ -40,18 +44,36 @@ fn the_corner_starts_at_rest_with_no_force_on_the_chassis() {
             ..Params::default()
         };
         let mut r = run(&p, 0.0, Track::Left);
-        let now = r.instant(&held(0.0, 0.0));
-        assert_eq!(now.force, 0.0, "{contact_model:?}");
-        assert_eq!(now.deflection, 0.0);
-        if contact_model == ContactModel::Soil {
-            // The rigid contact's damper sees the road's rate under the moving wheel.
-            assert!(now.wheel.acceleration.abs() < 1e-9, "{now:?}");
+        let load = r.corner().static_load();
+        // Standing still the wheel is at rest on either contact; rolling, the rigid contact's
+        // damper sees the road's rate under the moving wheel (as the quarter car's start
+        // does), so only the soil's wheel starts at rest.
+        let standing = CornerInputs {
+            v: 0.0,
+            ..held(0.0, 0.0)
+        };
+        for (u, at_rest) in [
+            (standing, true),
+            (held(0.0, 0.0), contact_model == ContactModel::Soil),
+        ] {
+            let now = r.instant(&u);
+            assert_eq!(now.force, 0.0, "{contact_model:?}");
+            assert_eq!(now.deflection, 0.0);
+            if at_rest {
+                assert!(
+                    now.wheel.acceleration.abs() < 1e-9,
+                    "{contact_model:?}: {now:?}"
+                );
+                assert!((now.wheel.contact.fz - load).abs() < 1e-9 * load, "{now:?}");
+            } else {
+                // m2*a2 = Fz - load, and the contact's damping force is what moves it.
+                let p = r.corner().params();
+                assert!(
+                    (p.m2 * now.wheel.acceleration - (now.wheel.contact.fz - load)).abs() < 1e-9,
+                    "{now:?}"
+                );
+            }
         }
-        let load = now.wheel.contact.fz;
-        assert!(
-            (load - r.corner().static_load()).abs() < 1e-9 * load
-                || contact_model == ContactModel::Rigid
-        );
     }
 }
 
@@ -90,9 +112,9 @@ fn the_rear_wheel_rolls_over_the_front_wheels_road_and_the_right_track_is_anothe
         ..Params::default()
     };
     let wheelbase = 2.29;
-    let mut front = Corner::new(&p, 0.0, Track::Left, 0.0).unwrap();
-    let mut rear = Corner::new(&p, -wheelbase, Track::Left, 0.0).unwrap();
-    let mut right = Corner::new(&p, 0.0, Track::Right, 0.0).unwrap();
+    let mut front = Corner::new(&p, 0.0, Track::Left, (0.0, 0.0)).unwrap();
+    let mut rear = Corner::new(&p, -wheelbase, Track::Left, (0.0, 0.0)).unwrap();
+    let mut right = Corner::new(&p, 0.0, Track::Right, (0.0, 0.0)).unwrap();
     assert_eq!(right.params().seed, p.seed + RIGHT_SEED_OFFSET);
     let (mut same, mut differ) = (0.0f64, 0.0f64);
     for k in 0..2000 {
@@ -130,7 +152,7 @@ fn under_the_quarter_cars_body_motion_the_corner_is_the_quarter_cars_wheel() {
     let pp = range.1 - range.0;
     eprintln!("corner vs quarter car wheel over 3 s: {worst:.2e} m of {pp:.3e} m peak-to-peak");
     assert!(pp > 5e-3, "the wheel moved {pp} m");
-    assert!(worst < 2e-3 * pp, "{worst:e}");
+    assert!(worst < 3e-4 * pp, "{worst:e}");
 }
 
 #[test]
@@ -140,7 +162,7 @@ fn an_h_max_too_long_for_rk4_is_refused_by_name() {
         h_max: 5e-3,
         ..Params::default()
     };
-    let e = CornerRun::start(Corner::new(&p, 0.0, Track::Left, 0.0).unwrap(), 0.0)
+    let e = CornerRun::start(Corner::new(&p, 0.0, Track::Left, (0.0, 0.0)).unwrap(), 0.0)
         .unwrap_err()
         .to_string();
     assert!(
@@ -200,7 +222,7 @@ fn a_saved_corner_continues_bit_for_bit_and_a_forged_one_is_refused() {
         }
     }
     // A distance the speed limit cannot reach in 37 ms: X is the third state, after the
-    // parameters, the four inputs, the run flag and the time.
+    // parameters, the five inputs, the run flag, the start inputs and the time.
     let mut forged = w.buf.clone();
     let n = forged.len();
     let at = n - 8 * (2 + 8) + 16;
@@ -261,4 +283,54 @@ fn an_external_bump_lifts_the_wheel_and_pushes_the_chassis_up() {
         "back at rest: {}",
         settled.force
     );
+}
+
+#[test]
+fn a_restored_run_must_be_one_the_corner_can_be_in() {
+    let p = Params {
+        h_max: 1e-4,
+        ..Params::default()
+    };
+    let r = run(&p, 0.0, Track::Left);
+    let (x, peaks) = (*r.state(), r.peaks());
+    let corner = || r.corner().clone();
+    CornerRun::restore(corner(), 0.0, 1.0, x, peaks).expect("the start, one second later");
+    let mut far = x;
+    far[0] = 1e300;
+    let e = CornerRun::restore(corner(), 0.0, 1.0, far, peaks).unwrap_err();
+    assert!(e.contains("from its static height"), "{e}");
+    let mut airborne = x;
+    airborne[7] = 2.0;
+    let e = CornerRun::restore(corner(), 0.0, 1.0, airborne, peaks).unwrap_err();
+    assert!(e.contains("time airborne 2 s after 1 s"), "{e}");
+    // An h_max the run would refuse at its start (rigid contact, 5 ms).
+    let rigid = Params {
+        contact_model: ContactModel::Rigid,
+        h_max: 5e-3,
+        ..Params::default()
+    };
+    let c = Corner::new(&rigid, 0.0, Track::Left, (0.0, 0.0)).unwrap();
+    let e = CornerRun::restore(c, 0.0, 1.0, x, peaks).unwrap_err();
+    assert!(e.contains("h_max = 0.005"), "{e}");
+}
+
+#[test]
+fn a_small_wheel_and_a_slipping_wong_reece_wheel_start_at_rest() {
+    // r = 0.015 m: the quarter car's hysteretic-soil node spacing (unused here) must not
+    // refuse it. The Wong-Reece law's sinkage depends on the slip the run starts with.
+    let mut m = CornerModel::new();
+    m.set_real(index("r"), 0.015).unwrap();
+    m.set_real(index("m1"), 1.0).unwrap();
+    m.set_real(index("m2"), 1.0).unwrap();
+    m.set_real(index("h_max"), 1e-5).unwrap();
+    m.initialize(0.0, Interface::CoSimulation)
+        .expect("a small, light wheel");
+    let mut m = CornerModel::new();
+    m.set_integer(index("load_law"), 3).unwrap();
+    m.set_real(index("s"), 0.4).unwrap();
+    m.initialize(0.0, Interface::CoSimulation)
+        .expect("slipping");
+    let a2 = m.get_real(index("a2")).unwrap();
+    assert!(a2.abs() < 1e-9, "wheel acceleration at the start {a2}");
+    assert_eq!(m.get_real(index("F")).unwrap(), 0.0);
 }

@@ -62,7 +62,11 @@ impl RoverParams {
     /// the left and right roads are the same.
     pub fn decoupled(corner: Params, tracks: Tracks) -> RoverParams {
         RoverParams {
-            body: Body::decoupled(4.0 * corner.m1),
+            body: Body {
+                mass: 4.0 * corner.m1,
+                ..Body::default()
+            }
+            .decoupled(),
             corner,
             tracks,
             speed: crate::params::Inputs::default().v,
@@ -151,7 +155,7 @@ impl Rover {
         }
         let corner = |i: usize| {
             let (x_offset, track) = params.corner_placement(i);
-            Corner::new(&p, x_offset, track, 0.0)
+            Corner::new(&p, x_offset, track, (0.0, params.slip))
         };
         let corners = [corner(0)?, corner(1)?, corner(2)?, corner(3)?];
         let mut x = [0.0; N];

@@ -2,15 +2,19 @@
 //! `LunarRoverCorner`s, force/displacement coupled: the chassis gives each corner its
 //! attachment point's height and velocity (`z_XX`, `v_XX` to `z_a`, `v_a`), each corner gives
 //! the chassis its suspension's force (`F` to `F_XX`), all deviations from static, so that a
-//! master starting them at zero starts at the exact static equilibrium. Every number of the
-//! five FMUs' parameters comes from one [`RoverSetup`], which also gives the monolithic
+//! master starting them at zero starts at the exact static equilibrium. Every Real and Integer
+//! parameter of the five FMUs comes from one [`RoverSetup`], which also gives the monolithic
 //! reference ([`super::Rover`]) the same vehicle: no master can connect a parameter to
-//! another, so the SSD binds each one.
+//! another, so the SSD binds each one. Enumerations cannot be bound (ecos sets none), so a
+//! setup whose enumerations differ from the tables' defaults has no SSD.
 
 use super::body::{Body, CORNERS};
 use super::{RoverParams, Tracks};
+use crate::model_description::rover_chassis::Params as ChassisParams;
 use crate::model_description::rover_corner::{Params as CornerParams, TABLE as CORNER_TABLE};
+use crate::table_params::TableParams;
 use model_description::system::{Component, Connection, ParamValue, System};
+use model_description::table::{BaseKind, Causality};
 
 /// modelIdentifier of the chassis FMU.
 pub const CHASSIS_IDENTIFIER: &str = "LunarRoverChassis";
@@ -18,45 +22,65 @@ pub const CHASSIS_IDENTIFIER: &str = "LunarRoverChassis";
 pub const CORNER_IDENTIFIER: &str = CORNER_TABLE.model_identifier;
 /// Name of the chassis component.
 pub const CHASSIS: &str = "chassis";
-/// Name of the SSD's parameter set of the setup (ecos applies a set when `init` names it).
+/// Name of the SSD's parameter set (ecos applies a set when `init` names it).
 pub const PARAMETER_SET: &str = "rover";
-/// Name of the SSD's parameter set of the same rover with the decoupled body.
-pub const DECOUPLED_SET: &str = "rover_decoupled";
 
 /// The vehicle and its run.
 #[derive(Clone, Debug)]
 pub struct RoverSetup {
-    /// The body.
-    pub body: Body,
-    /// The corners' parameters (each corner's position and track are set per corner; `m1`
-    /// is replaced by a quarter of the body's mass).
+    /// The chassis' parameters (the body, the seats, the force prediction, the step).
+    pub chassis: ChassisParams,
+    /// The corners' parameters (each corner's `m1`, `x_offset` and `track` are set per corner
+    /// from the chassis: a quarter of its mass, the wheelbase, the side).
     pub corner: CornerParams,
-    /// Whether the chassis predicts the corner forces over a step from its own motion with
-    /// the corners' k and c (`k_coupling`, `c_coupling`; otherwise 0: the forces are held).
-    pub force_prediction: bool,
     /// Stop time of the SSD's DefaultExperiment, s.
     pub stop: f64,
 }
 
 impl Default for RoverSetup {
-    /// The LRV-class body on four default corners (class C road at 10 km/h), with the
-    /// chassis' force prediction (stable at 10 ms and 2 to 3 times more accurate at 1 ms than
-    /// held forces with this light body, measured in the README), for 10 s.
+    /// The LRV-class body with the chassis' force prediction (stable at 10 ms and 1.5 to 2.8
+    /// times more accurate at 1 ms than held forces with this light body, measured in the
+    /// README) on four default corners (class C road at 10 km/h), for 10 s.
     fn default() -> RoverSetup {
         RoverSetup {
-            body: Body::default(),
+            chassis: ChassisParams::default(),
             corner: CornerParams::default(),
-            force_prediction: true,
             stop: 10.0,
         }
     }
 }
 
 impl RoverSetup {
-    /// The corners' parameters with the body's share as m1.
-    pub fn corner_params(&self) -> CornerParams {
+    /// The body.
+    pub fn body(&self) -> Body {
+        self.chassis.body()
+    }
+
+    /// The same rover with the decoupled body ([`Body::decoupled`]).
+    pub fn decoupled(&self) -> RoverSetup {
+        let b = self.body().decoupled();
+        let mut s = self.clone();
+        s.chassis.pitch_inertia = b.pitch_inertia;
+        s.chassis.roll_inertia = b.roll_inertia;
+        s
+    }
+
+    /// The same rover with the chassis' force prediction on (the corners' k and c) or off
+    /// (the forces held over each step).
+    pub fn with_force_prediction(&self, on: bool) -> RoverSetup {
+        let mut s = self.clone();
+        let c = self.corner_params(0);
+        (s.chassis.k_coupling, s.chassis.c_coupling) = if on { (c.k, c.c) } else { (0.0, 0.0) };
+        s
+    }
+
+    /// The parameters of corner `i` (FL, FR, RL, RR): the body's share as m1, the rear
+    /// corners a wheelbase behind, the right ones on the right track.
+    pub fn corner_params(&self, i: usize) -> CornerParams {
         CornerParams {
-            m1: self.body.mass / 4.0,
+            m1: self.body().mass / 4.0,
+            x_offset: if i < 2 { 0.0 } else { -self.body().wheelbase },
+            track: (i % 2) as i32,
             ..self.corner.clone()
         }
     }
@@ -66,71 +90,22 @@ impl RoverSetup {
     pub fn monolithic(&self) -> RoverParams {
         let inputs = crate::model_description::rover_corner::Inputs::default();
         RoverParams {
-            corner: self.corner_params().quarter_car(),
-            body: self.body,
+            corner: self.corner_params(0).quarter_car(),
+            body: self.body(),
             tracks: Tracks::Independent,
             speed: inputs.v,
             slip: inputs.s,
         }
     }
 
-    /// The parameters of each component, the chassis first, then FL, FR, RL, RR.
-    fn parameters(&self) -> Vec<Vec<(String, ParamValue)>> {
-        let b = &self.body;
-        let c = self.corner_params();
-        let (k_coupling, c_coupling) = if self.force_prediction {
-            (c.k, c.c)
-        } else {
-            (0.0, 0.0)
-        };
-        let real = |n: &str, v: f64| (n.to_string(), ParamValue::Real(v));
-        let mut all = vec![vec![
-            real("M", b.mass),
-            real("I_pitch", b.pitch_inertia),
-            real("I_roll", b.roll_inertia),
-            real("wheelbase", b.wheelbase),
-            real("track", b.track),
-            real("k_coupling", k_coupling),
-            real("c_coupling", c_coupling),
-        ]];
-        for i in 0..4 {
-            let x_offset = if i < 2 { 0.0 } else { -b.wheelbase };
-            all.push(vec![
-                real("m1", c.m1),
-                real("k", c.k),
-                real("c", c.c),
-                real("X0", c.x_start),
-                real("x_offset", x_offset),
-                ("seed".into(), ParamValue::Integer(c.seed)),
-                ("track".into(), ParamValue::Integer(i % 2)),
-            ]);
-        }
-        all
-    }
-
-    /// The system: the chassis and the corners FL, FR, RL, RR, the twelve connections, and
-    /// two parameter sets: [`PARAMETER_SET`] of this setup and [`DECOUPLED_SET`], the same with
-    /// the decoupled body ([`Body::decoupled`]).
-    pub fn system(&self) -> System {
-        let decoupled = RoverSetup {
-            body: Body::decoupled(self.body.mass),
-            ..self.clone()
-        };
-        let mut sets: Vec<_> = self
-            .parameters()
-            .into_iter()
-            .zip(decoupled.parameters())
-            .map(|(own, dec)| {
-                vec![
-                    (PARAMETER_SET.to_string(), own),
-                    (DECOUPLED_SET.to_string(), dec),
-                ]
-            })
-            .collect();
+    /// The system: the chassis and the corners FL, FR, RL, RR with every Real and Integer
+    /// parameter bound (set [`PARAMETER_SET`]), and the twelve connections. An error names an
+    /// Enumeration parameter that differs from its default (it cannot be bound).
+    pub fn system(&self) -> Result<System, String> {
         let chassis = Component {
             name: CHASSIS.into(),
             identifier: CHASSIS_IDENTIFIER,
-            parameter_sets: sets.remove(0),
+            parameter_sets: vec![(PARAMETER_SET.into(), bindings(&self.chassis)?)],
             recorded: [
                 "heave",
                 "pitch",
@@ -145,11 +120,11 @@ impl RoverSetup {
         };
         let mut components = vec![chassis];
         let mut connections = Vec::new();
-        for (name, parameter_sets) in CORNERS.iter().zip(sets) {
+        for (i, name) in CORNERS.iter().enumerate() {
             components.push(Component {
                 name: name.to_string(),
                 identifier: CORNER_IDENTIFIER,
-                parameter_sets,
+                parameter_sets: vec![(PARAMETER_SET.into(), bindings(&self.corner_params(i))?)],
                 recorded: ["Fz", "y2", "q", "X"].map(String::from).to_vec(),
             });
             let link = |from: (&str, String), to: (&str, String)| Connection {
@@ -160,47 +135,130 @@ impl RoverSetup {
             connections.push(link((CHASSIS, format!("v_{name}")), (name, "v_a".into())));
             connections.push(link((name, "F".into()), (CHASSIS, format!("F_{name}"))));
         }
-        System {
+        Ok(System {
             name: "LunarRover".into(),
             components,
             connections,
             experiment: (0.0, self.stop),
+        })
+    }
+}
+
+/// Every Real and Integer parameter of `params`, by name; an error for an Enumeration that
+/// is not at its default.
+fn bindings<P: TableParams>(params: &P) -> Result<Vec<(String, ParamValue)>, String> {
+    let defaults = P::default();
+    let mut out = Vec::new();
+    for (i, v) in P::VARIABLES.iter().enumerate() {
+        if v.causality != Causality::Parameter {
+            continue;
+        }
+        match (v.kind(), &v.base) {
+            (BaseKind::Real, _) => out.push((
+                v.name.to_string(),
+                ParamValue::Real(params.real(i).ok_or("unbound Real (internal error)")?),
+            )),
+            (_, model_description::table::BaseType::Enumeration(_)) => {
+                if params.integer(i) != defaults.integer(i) {
+                    return Err(format!(
+                        "{} = {:?}: an Enumeration cannot be bound in the SSD (ecos sets none); only its default {:?} can be used",
+                        v.name,
+                        params.integer(i),
+                        defaults.integer(i)
+                    ));
+                }
+            }
+            _ => out.push((
+                v.name.to_string(),
+                ParamValue::Integer(
+                    params
+                        .integer(i)
+                        .ok_or("unbound Integer (internal error)")?,
+                ),
+            )),
         }
     }
+    Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model_description::rover_chassis::TABLE as CHASSIS_TABLE;
+
+    fn bound(sys: &System, component: &str) -> Vec<(String, ParamValue)> {
+        sys.parameters(sys.component(component).unwrap(), PARAMETER_SET)
+    }
 
     #[test]
     fn the_system_and_the_monolithic_rover_are_the_same_vehicle() {
         let setup = RoverSetup::default();
         let mono = setup.monolithic();
-        let sys = setup.system();
+        let sys = setup.system().expect("system");
         assert_eq!(sys.components.len(), 5);
         assert_eq!(sys.connections.len(), 12);
-        for (i, comp) in sys.components[1..].iter().enumerate() {
+        // Every Real and Integer parameter of both tables is bound, with the setup's value.
+        let count = |t: &model_description::table::ModelTable| {
+            t.variables
+                .iter()
+                .filter(|v| {
+                    v.causality == Causality::Parameter
+                        && !matches!(v.base, model_description::table::BaseType::Enumeration(_))
+                })
+                .count()
+        };
+        assert_eq!(bound(&sys, CHASSIS).len(), count(&CHASSIS_TABLE));
+        for (i, name) in CORNERS.iter().enumerate() {
+            let b = bound(&sys, name);
+            assert_eq!(b.len(), count(&CORNER_TABLE), "{name}");
+            let p = setup.corner_params(i);
             let (x_offset, track) = mono.corner_placement(i);
-            let own = sys.parameters(comp, PARAMETER_SET);
-            let get = |n: &str| {
-                own.iter()
-                    .find(|(m, _)| m == n)
-                    .map(|(_, v)| *v)
-                    .expect("bound")
-            };
-            assert_eq!(get("x_offset"), ParamValue::Real(x_offset), "{}", comp.name);
-            let right = matches!(track, super::super::corner::Track::Right);
+            assert_eq!(p.x_offset, x_offset, "{name}");
             assert_eq!(
-                get("track"),
-                ParamValue::Integer(right as i32),
-                "{}",
-                comp.name
+                p.track == 1,
+                track == super::super::corner::Track::Right,
+                "{name}"
             );
-            assert_eq!(get("m1"), ParamValue::Real(mono.body.mass / 4.0));
-            assert_eq!(get("k"), ParamValue::Real(mono.corner.k));
-            assert_eq!(get("c"), ParamValue::Real(mono.corner.c));
+            // The corner's quarter car is the monolithic rover's, but for its place.
+            let q = p.quarter_car();
+            assert_eq!(
+                format!("{q:?}"),
+                format!("{:?}", mono.corner_params()),
+                "{name}"
+            );
+            for (n, v) in &b {
+                let j = CORNER_TABLE
+                    .variables
+                    .iter()
+                    .position(|w| w.name == n)
+                    .unwrap();
+                let want = match v {
+                    ParamValue::Real(x) => p.real(j) == Some(*x),
+                    ParamValue::Integer(k) => p.integer(j) == Some(*k),
+                };
+                assert!(want, "{name}.{n} = {v:?}");
+            }
         }
-        assert_eq!(mono.corner_params().m1, setup.corner_params().m1);
+        assert_eq!(mono.body, setup.body());
+    }
+
+    #[test]
+    fn a_non_default_enumeration_has_no_ssd_and_the_variants_are_what_they_say() {
+        let mut setup = RoverSetup::default();
+        setup.corner.road_class = crate::road::RoadClass::E;
+        let e = setup.system().unwrap_err();
+        assert!(e.contains("road_class") && e.contains("Enumeration"), "{e}");
+        let d = RoverSetup::default().decoupled().body();
+        assert_eq!(d.roll_inertia, d.mass * (d.track / 2.0) * (d.track / 2.0));
+        let held = RoverSetup::default().with_force_prediction(false);
+        assert_eq!(
+            (held.chassis.k_coupling, held.chassis.c_coupling),
+            (0.0, 0.0)
+        );
+        let on = held.with_force_prediction(true);
+        assert_eq!(
+            (on.chassis.k_coupling, on.chassis.c_coupling),
+            (6260.0, 5753.0)
+        );
     }
 }

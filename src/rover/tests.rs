@@ -125,3 +125,43 @@ fn unsupported_configurations_are_refused() {
     let e = Rover::start(bad).unwrap_err().to_string();
     assert!(e.contains("I_roll = 0"), "{e}");
 }
+
+#[test]
+fn the_monolithic_reference_is_far_more_accurate_than_the_coupling_it_measures() {
+    // The LRV-class rover on the corners' class C road at 10 km/h for 5 s at RK4 steps of
+    // 0.1 ms (the reference's) against 0.05 ms: the difference must stay well below the
+    // smallest coupling error the system tests assert (about 5e-3 of the peak-to-peak).
+    let setup = super::system::RoverSetup::default();
+    let run = |h: f64| {
+        let mut r = Rover::start(setup.monolithic()).expect("start");
+        let n = (0.01 / h).round() as usize;
+        let mut out = Vec::new();
+        for _ in 0..500 {
+            for _ in 0..n {
+                r.step(h);
+            }
+            let s = body_state(r.state());
+            out.push([s[0], s[2], s[4]]);
+        }
+        out
+    };
+    let (a, b) = (run(1e-4), run(5e-5));
+    for j in 0..3 {
+        let (lo, hi) = b.iter().fold((f64::MAX, f64::MIN), |(lo, hi), v| {
+            (lo.min(v[j]), hi.max(v[j]))
+        });
+        let worst = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |w, (x, y)| w.max((x[j] - y[j]).abs()));
+        eprintln!(
+            "reference step halving, motion {j}: {:.2e} of the peak-to-peak",
+            worst / (hi - lo)
+        );
+        assert!(
+            worst < 5e-4 * (hi - lo),
+            "motion {j}: {worst:e} of {}",
+            hi - lo
+        );
+    }
+}

@@ -69,6 +69,15 @@ impl<'a> Master<'a> {
             .map(|f| (f.identifier, f.description.clone()))
             .collect();
         system.check(&descriptions)?;
+        if !system.components.iter().any(|c| {
+            c.parameter_sets
+                .iter()
+                .any(|(name, _)| name == parameter_set)
+        }) {
+            return Err(format!(
+                "no component has the parameter set {parameter_set:?}"
+            ));
+        }
         let mut names = Vec::new();
         let mut descs = Vec::new();
         let mut instances = Vec::new();
