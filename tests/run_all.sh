@@ -39,6 +39,9 @@ PROPTEST_RNG_SEED="$fuzz_seed" PROPTEST_CASES="$fuzz_cases" \
     deserialize_never_crashes_and_accepts_only_usable_buffers \
     random_call_sequences_never_crash_and_keep_outputs_finite \
     random_model_exchange_sequences_never_crash_and_keep_values_finite
+echo "    PROPTEST_RNG_SEED=$fuzz_seed PROPTEST_CASES=$((fuzz_cases / 5)) cargo test --release --test fmu_fuzz_models"
+PROPTEST_RNG_SEED="$fuzz_seed" PROPTEST_CASES="$((fuzz_cases / 5))" \
+    cargo test --release --quiet --test fmu_fuzz_models
 
 step "benchmark smoke run (2 s per case: it runs and every case completes; figures unchecked)"
 bench_out="$(cargo run --release --quiet --bin bench -- --duration 2 --reference-duration 2 --repeat 1)"
