@@ -54,9 +54,64 @@ fn default_experiment(table: &ModelTable) -> sim::Experiment {
     }
 }
 
+impl Component {
+    /// Checks the component against its table: every recorded, plotted and summarised name an
+    /// output with that value reference and unit, every setting a parameter or input.
+    pub fn check(&self) -> Result<(), String> {
+        let id = self.table.model_identifier;
+        let output = |name: &str, vr: u32| -> Result<Option<&str>, String> {
+            let (i, v) = self
+                .table
+                .variable(name)
+                .ok_or_else(|| format!("{id}: no variable {name}"))?;
+            let want = model_description::describe::build(self.table, "2025-01-01T00:00:00Z")
+                .map_err(|e| format!("{id}: {e}"))?
+                .numbering
+                .vrs[i];
+            if v.causality != model_description::table::Causality::Output || want != vr {
+                return Err(format!(
+                    "{id}: {name} (value reference {vr}) is no output of the table"
+                ));
+            }
+            Ok(v.unit)
+        };
+        for (n, vr) in self.recorded {
+            output(n, *vr)?;
+        }
+        for (n, vr, unit) in self.summary {
+            let u = output(n, *vr)?.unwrap_or("1");
+            if u != *unit {
+                return Err(format!("{id}: the unit of {n} is {u}, not {unit}"));
+            }
+        }
+        for (_, lines) in self.panels {
+            for (n, _, _) in *lines {
+                if !self.recorded.iter().any(|(m, _)| m == n) {
+                    return Err(format!("{id}: the figure plots {n}, which is not recorded"));
+                }
+            }
+        }
+        for s in &self.settings {
+            let (_, v) = self
+                .table
+                .variable(&s.name)
+                .ok_or_else(|| format!("{id}: no variable {}", s.name))?;
+            if !matches!(
+                v.causality,
+                model_description::table::Causality::Parameter
+                    | model_description::table::Causality::Input
+            ) {
+                return Err(format!("{id}: {} cannot be set", s.name));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Builds, checks, documents and zips the FMU of `c`; returns its path.
 pub fn build(paths: &Paths, kind: portable::BuildKind, c: &Component) -> Result<PathBuf, String> {
     let id = c.table.model_identifier;
+    c.check()?;
     let so = portable::build_library(&paths.workspace, &paths.target, c.library_crate, kind)?;
     let so_bytes = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
     let max_glibc = check_binary(&so, &so_bytes, kind)?.doc_text();
@@ -106,4 +161,21 @@ pub fn build(paths: &Paths, kind: portable::BuildKind, c: &Component) -> Result<
     fmu_zip::write_zip_checked(&fmu, &entries)?;
     println!("fmu: {}", fmu.display());
     Ok(fmu)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_component_records_and_sets_what_its_table_declares() {
+        for c in [
+            crate::road_fmu::component(),
+            crate::corner_fmu::component(),
+            crate::chassis_fmu::component(),
+        ] {
+            c.check().unwrap_or_else(|e| panic!("{e}"));
+        }
+        let mut bad = crate::chassis_fmu::component();
+        bad.summary = &[("vdv_L", 0, "m/s2")];
+        assert!(bad.check().is_err());
+    }
 }

@@ -442,7 +442,7 @@ fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
     println!("cross-check files: {}", tree.display());
     let road_fmu = component_fmu::build(paths, kind, &road_fmu::component())?;
     let corner_fmu = component_fmu::build(paths, kind, &corner_fmu::component())?;
-    let chassis_fmu = chassis_fmu::build(paths, kind)?;
+    let chassis_fmu = component_fmu::build(paths, kind, &chassis_fmu::component())?;
     rover_system::build(paths, &chassis_fmu, &corner_fmu)?;
     Ok(Built {
         fmu,

@@ -142,45 +142,6 @@ pub fn panels_figure(
     })
 }
 
-/// The chassis' documentation figure: the four attachment points' heights in mm (top), pitch
-/// and roll in degrees (middle), and the seat accelerations with their Wk-weighted values in
-/// m/s^2 (bottom), over time.
-pub fn chassis_figure(traj: &Trajectory, title: &str) -> Result<Figure, String> {
-    let deg = 180.0 / std::f64::consts::PI;
-    Ok(Figure {
-        title: title.to_string(),
-        x_label: "time, s".into(),
-        x: traj.time.clone(),
-        panels: vec![
-            Panel {
-                y_label: "attachment height, mm".into(),
-                series: vec![
-                    series(traj, "z_FL", "z_FL front left", 1e3, 0)?,
-                    series(traj, "z_FR", "z_FR front right", 1e3, 1)?,
-                    series(traj, "z_RL", "z_RL rear left", 1e3, 2)?,
-                    series(traj, "z_RR", "z_RR rear right", 1e3, 3)?,
-                ],
-            },
-            Panel {
-                y_label: "angle, deg".into(),
-                series: vec![
-                    series(traj, "pitch", "pitch (nose down +)", deg, 0)?,
-                    series(traj, "roll", "roll (left up +)", deg, 1)?,
-                ],
-            },
-            Panel {
-                y_label: "seat acceleration, m/s²".into(),
-                series: vec![
-                    series(traj, "a_seat_L", "a_seat_L left", 1.0, 0)?,
-                    series(traj, "a_seat_R", "a_seat_R right", 1.0, 1)?,
-                    series(traj, "a_w_L", "a_w_L weighted", 1.0, 2)?,
-                    series(traj, "a_w_R", "a_w_R weighted", 1.0, 3)?,
-                ],
-            },
-        ],
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,31 +198,5 @@ mod tests {
         let svg = crate::svg::render_svg(&fig).expect("svg");
         crate::svg::tests::check_well_formed(&svg).expect("well-formed");
         assert_eq!(svg.matches("<polyline").count(), 5);
-    }
-
-    #[test]
-    fn chassis_figure_shows_corners_angles_and_seats_in_display_units() {
-        let names = [
-            "z_FL", "z_FR", "z_RL", "z_RR", "pitch", "roll", "a_seat_L", "a_seat_R", "a_w_L",
-            "a_w_R",
-        ];
-        let traj = Trajectory {
-            names: names.iter().map(|s| s.to_string()).collect(),
-            time: vec![0.0, 1.0],
-            columns: vec![vec![0.0, 0.5]; names.len()],
-        };
-        let fig = chassis_figure(&traj, "t").expect("figure");
-        let counts: Vec<usize> = fig.panels.iter().map(|p| p.series.len()).collect();
-        assert_eq!(counts, vec![4, 2, 4]);
-        assert_eq!(fig.panels[0].series[0].values, vec![0.0, 500.0]);
-        let deg = fig.panels[1].series[1].values[1];
-        assert!((deg - 0.5 * 180.0 / std::f64::consts::PI).abs() < 1e-12);
-        assert_eq!(fig.panels[2].series[3].values, vec![0.0, 0.5]);
-        let svg = crate::svg::render_svg(&fig).expect("svg");
-        crate::svg::tests::check_well_formed(&svg).expect("well-formed");
-        assert_eq!(svg.matches("<polyline").count(), 10);
-        let mut short = traj.clone();
-        short.names[5] = "other".into();
-        assert!(chassis_figure(&short, "t").is_err());
     }
 }

@@ -323,13 +323,8 @@ impl Chassis {
         forces: &[f64; 4],
         anchor: &[(f64, f64); 4],
     ) -> ChassisState {
-        let along =
-            |k: &ChassisState, f: f64| -> ChassisState { std::array::from_fn(|j| x[j] + f * k[j]) };
-        let k1 = self.derivative(x, forces, anchor);
-        let k2 = self.derivative(&along(&k1, 0.5 * dt), forces, anchor);
-        let k3 = self.derivative(&along(&k2, 0.5 * dt), forces, anchor);
-        let k4 = self.derivative(&along(&k3, dt), forces, anchor);
-        std::array::from_fn(|j| x[j] + dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]))
+        // The body's motion is autonomous over a step: the time is not needed.
+        super::rk4::step(0.0, x, dt, |_, x| self.derivative(x, forces, anchor))
     }
 }
 

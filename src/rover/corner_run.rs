@@ -283,22 +283,11 @@ impl CornerRun {
     /// One classical RK4 step of `h` from `t`.
     fn rk4(&mut self, t: f64, h: f64, u: &CornerInputs) {
         let x = self.x;
-        let add = |k: &CornerState, f: f64| {
-            let mut y = x;
-            for j in 0..STATES {
-                y[j] += f * k[j];
-            }
-            y
-        };
-        let (mut k1, mut k2, mut k3, mut k4) =
-            ([0.0; STATES], [0.0; STATES], [0.0; STATES], [0.0; STATES]);
-        self.derivatives(t, &x, u, &mut k1);
-        self.derivatives(t + 0.5 * h, &add(&k1, 0.5 * h), u, &mut k2);
-        self.derivatives(t + 0.5 * h, &add(&k2, 0.5 * h), u, &mut k3);
-        self.derivatives(t + h, &add(&k3, h), u, &mut k4);
-        for j in 0..STATES {
-            self.x[j] = x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        self.x = super::rk4::step(t, &x, h, |t, x| {
+            let mut dx = [0.0; STATES];
+            self.derivatives(t, x, u, &mut dx);
+            dx
+        });
     }
 
     /// The metrics since the start (zero before any time has passed).

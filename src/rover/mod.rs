@@ -22,6 +22,7 @@ pub mod chassis;
 pub mod corner;
 pub mod corner_model;
 pub mod corner_run;
+pub mod rk4;
 pub mod system;
 
 use crate::error::SimError;
@@ -229,24 +230,11 @@ impl Rover {
     /// One classical RK4 step of `h` s.
     pub fn step(&mut self, h: f64) {
         let (t, x) = (self.t, self.x);
-        let add = |x: &RoverState, k: &RoverState, f: f64| {
-            let mut y = *x;
-            for j in 0..N {
-                y[j] += f * k[j];
-            }
-            y
-        };
-        let mut k1 = [0.0; N];
-        let mut k2 = [0.0; N];
-        let mut k3 = [0.0; N];
-        let mut k4 = [0.0; N];
-        self.derivatives(t, &x, &mut k1);
-        self.derivatives(t + 0.5 * h, &add(&x, &k1, 0.5 * h), &mut k2);
-        self.derivatives(t + 0.5 * h, &add(&x, &k2, 0.5 * h), &mut k3);
-        self.derivatives(t + h, &add(&x, &k3, h), &mut k4);
-        for j in 0..N {
-            self.x[j] = x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        self.x = rk4::step(t, &x, h, |t, x| {
+            let mut dx = [0.0; N];
+            self.derivatives(t, x, &mut dx);
+            dx
+        });
         self.t = t + h;
     }
 
