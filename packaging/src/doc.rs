@@ -513,10 +513,12 @@ mod tests {
         assert!(html.contains("href=\"M_ref.csv\"") && html.contains("href=\"M_ref.svg\""));
     }
 
-    #[test]
-    fn road_profile_page_is_its_own() {
+    /// The page of a component FMU (no plot, no summary), after checking what every
+    /// component's page has: every variable, its name, GUID and binary, and none of the
+    /// quarter car's own sections.
+    fn component_page(model: &DocModel<'static>) -> String {
         let html = index_html(
-            &DocModel::road_profile(),
+            model,
             &DocContext {
                 plot_svg: "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>",
                 summary: &[],
@@ -525,50 +527,43 @@ mod tests {
                 model_exchange: None,
             },
         );
-        let table = &md::road_profile::TABLE;
-        for v in table.variables {
+        let id = model.table.model_identifier;
+        for v in model.table.variables {
             assert!(
                 html.contains(&format!("<tr><td><code>{}</code></td>", esc(v.name))),
-                "variable {} missing",
+                "{id}: variable {} missing",
                 v.name
             );
         }
-        assert!(html.contains("<h1>RoadProfile</h1>"));
-        assert!(html.contains(md::road_profile::GUID));
-        assert!(html.contains("binaries/linux64/RoadProfile.so"));
+        assert!(html.contains(&format!("<h1>{id}</h1>")), "{id}");
+        assert!(html.contains(model.guid), "{id}");
+        assert!(html.contains(&format!("binaries/linux64/{id}.so")), "{id}");
+        assert!(!html.contains("Corrections to the paper"), "{id}");
+        html
+    }
+
+    #[test]
+    fn road_profile_page_is_its_own() {
+        let html = component_page(&DocModel::road_profile());
         assert!(html.contains("<code>ProfileMethod</code>") && html.contains("q_ext"));
-        // Nothing of the quarter car's own sections.
-        assert!(!html.contains("Corrections to the paper") && !html.contains("contact_model"));
+        assert!(!html.contains("contact_model"));
     }
 
     #[test]
     fn rover_chassis_page_is_its_own() {
-        let html = index_html(
-            &DocModel::rover_chassis(),
-            &DocContext {
-                plot_svg: "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>",
-                summary: &[],
-                max_glibc: "GLIBC_2.14",
-                reference_files: None,
-                model_exchange: None,
-            },
-        );
-        let table = &md::rover_chassis::TABLE;
-        for v in table.variables {
-            assert!(
-                html.contains(&format!("<tr><td><code>{}</code></td>", esc(v.name))),
-                "variable {} missing",
-                v.name
-            );
-        }
-        assert!(html.contains("<h1>LunarRoverChassis</h1>"));
-        assert!(html.contains(md::rover_chassis::GUID));
-        assert!(html.contains("binaries/linux64/LunarRoverChassis.so"));
+        let html = component_page(&DocModel::rover_chassis());
         assert!(
             html.contains("FMI 2.0 Co-Simulation,"),
             "Co-Simulation only"
         );
         assert!(html.contains("<b>estimates</b>") && html.contains("7.5 ft = 2.29 m"));
-        assert!(!html.contains("Corrections to the paper") && !html.contains("q_ext"));
+        assert!(!html.contains("q_ext"));
+    }
+
+    #[test]
+    fn rover_corner_page_is_its_own() {
+        let html = component_page(&DocModel::rover_corner());
+        assert!(html.contains("<code>CornerContactModel</code>"));
+        assert!(html.contains("F_static") && html.contains("LunarRover.ssp"));
     }
 }
