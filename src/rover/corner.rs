@@ -161,11 +161,6 @@ impl Corner {
         &self.params
     }
 
-    /// The wheel's position from the vehicle's reference point, m.
-    pub fn x_offset(&self) -> f64 {
-        self.x_offset
-    }
-
     /// The wheel's static height, m.
     pub fn static_height(&self) -> f64 {
         self.static_height

@@ -48,7 +48,7 @@ pub struct CornerInputs {
 }
 
 /// The corner's quantities at an instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CornerInstant {
     /// Force of the suspension on the chassis, up, deviation from static, N.
     pub force: f64,
@@ -117,11 +117,6 @@ impl CornerRun {
     /// Time, s.
     pub fn time(&self) -> f64 {
         self.t
-    }
-
-    /// Start time, s.
-    pub fn start_time(&self) -> f64 {
-        self.start
     }
 
     /// The state.
@@ -263,13 +258,17 @@ impl CornerRun {
         let sub = h / n as f64;
         let mut trial = self.clone();
         trial.corner.set_road_input(u.q_ext);
+        // Peaks at the sub-step ends: the first evaluation of each RK4 step is the instant at
+        // the previous sub-step's end, so only the last end needs an evaluation of its own.
         for j in 0..n {
             let t0 = self.t + j as f64 * sub;
-            trial.rk4(t0, sub, u);
-            let now = trial.instant(u);
-            trial.d_peak = trial.d_peak.max(now.deflection.abs());
-            trial.z_peak = trial.z_peak.max(now.wheel.contact.sinkage);
+            let start = trial.rk4(t0, sub, u);
+            if j > 0 {
+                trial.sample_peaks(&start);
+            }
         }
+        let end = trial.instant(u);
+        trial.sample_peaks(&end);
         trial.t = self.t + h;
         if let Some(j) = trial.x.iter().position(|v| !v.is_finite()) {
             return Err(SimError::Step(format!(
@@ -280,14 +279,24 @@ impl CornerRun {
         Ok(trial)
     }
 
-    /// One classical RK4 step of `h` from `t`.
-    fn rk4(&mut self, t: f64, h: f64, u: &CornerInputs) {
+    /// One classical RK4 step of `h` from `t`; returns the instant at its start (its first
+    /// evaluation).
+    fn rk4(&mut self, t: f64, h: f64, u: &CornerInputs) -> CornerInstant {
         let x = self.x;
+        let mut start = None;
         self.x = super::rk4::step(t, &x, h, |t, x| {
             let mut dx = [0.0; STATES];
-            self.derivatives(t, x, u, &mut dx);
+            let now = self.derivatives(t, x, u, &mut dx);
+            start.get_or_insert(now);
             dx
         });
+        start.unwrap_or_default()
+    }
+
+    /// Takes the instant `now` into the peaks of |deflection| and sinkage.
+    fn sample_peaks(&mut self, now: &CornerInstant) {
+        self.d_peak = self.d_peak.max(now.deflection.abs());
+        self.z_peak = self.z_peak.max(now.wheel.contact.sinkage);
     }
 
     /// The metrics since the start (zero before any time has passed).

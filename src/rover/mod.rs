@@ -237,15 +237,6 @@ impl Rover {
         });
         self.t = t + h;
     }
-
-    /// Vertical acceleration of the body at (x, y) m from the centre of gravity (a crew seat)
-    /// at the current state, m/s^2.
-    pub fn seat_acceleration(&mut self, at: (f64, f64)) -> f64 {
-        let x = self.x;
-        let mut dx = [0.0; N];
-        let i = self.derivatives(self.t, &x, &mut dx);
-        Body::point_acceleration(at, &i.body_acceleration)
-    }
 }
 
 #[cfg(test)]
