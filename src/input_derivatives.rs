@@ -183,9 +183,9 @@ mod bump_tests {
         }
         let w = std::f64::consts::PI / len;
         (
-            height * (w * (x - x0)).sin(),
-            height * w * (w * (x - x0)).cos(),
-            -height * w * w * (w * (x - x0)).sin(),
+            height * crate::math::sin(w * (x - x0)),
+            height * w * crate::math::cos(w * (x - x0)),
+            -height * w * w * crate::math::sin(w * (x - x0)),
         )
     }
 

@@ -536,7 +536,7 @@ fn metric_rows(
     let rms = sqrt_of(mean(x[I_AW2], elapsed));
     set(Output::AwRms, rms, I_AW2);
     let i4 = x[I_AW4].max(0.0);
-    let vdv = i4.powf(0.25);
+    let vdv = i4.sqrt().sqrt();
     set(
         Output::Vdv,
         (vdv, if i4 > 0.0 { 0.25 * vdv / i4 } else { 0.0 }, 0.0),

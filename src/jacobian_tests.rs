@@ -180,7 +180,7 @@ impl Model {
             tq,
             now.a_w,
             a_w_rms,
-            x[I_AW4].max(0.0).powf(0.25),
+            x[I_AW4].max(0.0).sqrt().sqrt(),
             if a_w_rms > 0.0 { peak / a_w_rms } else { 0.0 },
             mean(I_A2).sqrt(),
             fz_var.sqrt() / self.coef.weight,

@@ -53,7 +53,10 @@ fn cases() -> Vec<Case> {
 
 /// The external road of the `external` case: a 5 cm bump train, m, at time `t` s.
 fn q_ext(t: f64) -> f64 {
-    0.05 * (std::f64::consts::PI * t).sin().max(0.0).powi(2)
+    // Portable math: the Windows run feeds the very same input.
+    0.05 * lunar_rover::math::sin(std::f64::consts::PI * t)
+        .max(0.0)
+        .powi(2)
 }
 
 /// Every Real output and calculated parameter, by name.

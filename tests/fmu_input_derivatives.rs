@@ -13,7 +13,7 @@ use fmi2_importer::Status;
 fn bump(x: f64) -> f64 {
     let (x0, len, height) = (0.5, 0.5, 0.05);
     if (x0..x0 + len).contains(&x) {
-        height * (std::f64::consts::PI * (x - x0) / len).sin()
+        height * lunar_rover::math::sin(std::f64::consts::PI * (x - x0) / len)
     } else {
         0.0
     }

@@ -827,7 +827,7 @@ fn inputs_reach_the_core() {
         let t = i as f64 * 1e-3;
         Inputs {
             v: 2.0 + t,
-            q_ext: 0.02 * (2.0 * std::f64::consts::PI * 1.5 * t).sin(),
+            q_ext: 0.02 * lunar_rover::math::sin(2.0 * std::f64::consts::PI * 1.5 * t),
             f_ext: 40.0 * t,
             s: 0.3 * t,
         }

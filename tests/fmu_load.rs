@@ -115,7 +115,7 @@ fn run_instance(i: usize, start: Option<&Barrier>) -> Vec<u64> {
     };
     record(&inst, &mut bits);
     for k in 0..STEPS {
-        let v = 2.0 + 0.5 * ((k + i) as f64 * 0.05).sin();
+        let v = 2.0 + 0.5 * lunar_rover::math::sin((k + i) as f64 * 0.05);
         let s = inst.set_real(&[v_vr], &[v]);
         assert_eq!(s, Status::Ok, "load{i}: set v = {v}: {:?}", inst.logs());
         let t = k as f64 * H;

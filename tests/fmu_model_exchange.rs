@@ -472,7 +472,7 @@ fn the_time_filter_road_is_refused_at_exit_initialization_mode() {
 /// The external road input of communication step `k` (held over the step by both masters).
 fn q_ext_at(k: usize, step: f64) -> f64 {
     let t = k as f64 * step;
-    0.02 * (2.0 * std::f64::consts::PI * 0.7 * t).sin()
+    0.02 * lunar_rover::math::sin(2.0 * std::f64::consts::PI * 0.7 * t)
         + if (k / 1500) % 2 == 1 { 0.01 } else { 0.0 }
 }
 

@@ -348,7 +348,7 @@ fn a_force_under_one_corner_lifts_it_most_as_the_physics_run_does() {
 fn fmu_states_get_set_and_serialise_continue_bit_for_bit() {
     let mut c = chassis("states", &[]);
     let drive = |c: &mut Inst, k: u32| {
-        let f = 60.0 * (f64::from(k) * 0.07).sin();
+        let f = 60.0 * lunar_rover::math::sin(f64::from(k) * 0.07);
         let s = c.set_real(&[vr::F_FL, vr::F_RR, vr::F_RL], &[f, -0.5 * f, 10.0]);
         expect_ok(c, s, "inputs");
     };

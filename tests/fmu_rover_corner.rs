@@ -44,9 +44,12 @@ fn corner(reals: &[(&str, f64)], ints: &[(&str, i32)], steps: usize) -> Inst {
     for k in 0..steps {
         // The attachment moving, so that the suspension works.
         let t = k as f64 * 1e-3;
-        let z = 0.01 * (7.0 * t).sin();
+        let z = 0.01 * lunar_rover::math::sin(7.0 * t);
         assert_eq!(
-            c.set_real(&[vr("z_a"), vr("v_a")], &[z, 0.07 * (7.0 * t).cos()]),
+            c.set_real(
+                &[vr("z_a"), vr("v_a")],
+                &[z, 0.07 * lunar_rover::math::cos(7.0 * t)]
+            ),
             Status::Ok
         );
         assert_eq!(c.do_step(t, 1e-3, true), Status::Ok, "step {k}");

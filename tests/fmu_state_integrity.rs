@@ -60,10 +60,10 @@ fn output_names() -> Vec<String> {
 fn inputs_at(k: usize) -> [(u32, f64); 3] {
     let t = k as f64 * H;
     [
-        (vr("v"), 2.5 + 1.5 * (3.0 * t).sin()),
+        (vr("v"), 2.5 + 1.5 * lunar_rover::math::sin(3.0 * t)),
         (
             vr("q_ext"),
-            0.03 * (7.0 * t).sin() + if (k / 150) % 2 == 1 { 0.02 } else { 0.0 },
+            0.03 * lunar_rover::math::sin(7.0 * t) + if (k / 150) % 2 == 1 { 0.02 } else { 0.0 },
         ),
         (vr("F_ext"), if (k / 250) % 3 == 1 { -120.0 } else { 0.0 }),
     ]

@@ -8,6 +8,9 @@
 //! cargo run -p packaging -- build --host-glibc # against the host's glibc (not portable)
 //! ```
 
+// Plots, tables and reference models here are no FMU's numbers: the platform's functions do.
+#![allow(clippy::disallowed_methods)]
+
 mod chassis_fmu;
 mod component_fmu;
 mod corner_fmu;

@@ -368,7 +368,7 @@ mod tests {
     fn snapshot_round_trip_continues_identically() {
         let period = 0.02;
         let mut a = RunningRms::new(1.0, period).unwrap();
-        let sig = |i: usize| (i as f64 * 0.3).sin() + 0.2;
+        let sig = |i: usize| crate::math::sin(i as f64 * 0.3) + 0.2;
         feed(&mut a, sig, 73, period);
         let snap = a.to_vec();
         let mut b = RunningRms::from_slice(&snap).unwrap();

@@ -197,8 +197,8 @@ mod tests {
     fn one_pass_matches_derivatives_and_output() {
         let f = WkFilter::new();
         for k in 0..50 {
-            let x: [f64; 8] = std::array::from_fn(|i| ((k * 8 + i) as f64 * 0.37).sin());
-            let u = (k as f64 * 1.3).cos() * 3.0;
+            let x: [f64; 8] = std::array::from_fn(|i| crate::math::sin((k * 8 + i) as f64 * 0.37));
+            let u = crate::math::cos(k as f64 * 1.3) * 3.0;
             let mut d1 = [0.0; 8];
             let mut d2 = [0.0; 8];
             let y = f.derivatives_and_output(&x, u, &mut d1);
@@ -239,7 +239,7 @@ mod tests {
         let dt = 0.5e-3;
         for fr in [1.0, 4.0, 10.0] {
             let w = 2.0 * PI * fr;
-            let u = |t: f64| (w * t).sin();
+            let u = |t: f64| crate::math::sin(w * t);
             let mut x = [0.0; 8];
             // The slowest pole (0.4 Hz, zeta 0.707) decays as exp(-1.78 t): settle 20 s.
             let settle: f64 = 20.0;

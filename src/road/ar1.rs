@@ -22,6 +22,7 @@
 use super::block_cache::{BLOCK, BLOCK_BITS, BlockCache};
 use super::rng::gaussian;
 use super::{Profile, RoadSpectrum};
+use crate::math;
 
 /// Largest `|i|` of a node that is generated (2^27: 1342 km at 1 cm); farther distances give
 /// `f64::NAN`. The first visit to node `i` costs `|i|` Gaussians (~25 ns each: ~3.5 s for the
@@ -74,9 +75,9 @@ impl Ar1Road {
         let sigma = spectrum.ou_sigma();
         let valid = dx_road.is_finite() && dx_road > 0.0 && sigma.is_finite();
         let a = 2.0 * std::f64::consts::PI * spectrum.n00 * dx_road;
-        let phi = (-a).exp();
+        let phi = math::exp(-a);
         // sigma*sqrt(1 - phi^2), with 1 - phi^2 = -expm1(-2a) accurate for small a.
-        let innov = sigma * (-(-2.0 * a).exp_m1()).sqrt();
+        let innov = sigma * (-math::exp_m1(-2.0 * a)).sqrt();
         let q0 = if valid {
             sigma * gaussian(seed, STREAM_INIT, 0)
         } else {
@@ -298,8 +299,8 @@ mod tests {
     fn reference(s: RoadSpectrum, dx: f64, seed: u64, n: usize) -> (Vec<f64>, Vec<f64>) {
         let sigma = s.ou_sigma();
         let a = 2.0 * std::f64::consts::PI * s.n00 * dx;
-        let phi = (-a).exp();
-        let innov = sigma * (-(-2.0 * a).exp_m1()).sqrt();
+        let phi = math::exp(-a);
+        let innov = sigma * (-math::exp_m1(-2.0 * a)).sqrt();
         let q0 = sigma * gaussian(seed, STREAM_INIT, 0);
         let (mut f, mut b) = (vec![q0], vec![q0]);
         for i in 0..n {

@@ -26,6 +26,7 @@
 use super::block_cache::{BLOCK, BLOCK_BITS, BlockCache};
 use super::rng::uniform;
 use super::{Profile, RoadSpectrum};
+use crate::math;
 use std::f64::consts::TAU;
 
 /// Lowest band edge of the harmonic road, cycle/m.
@@ -64,7 +65,7 @@ impl HarmonicRoad {
     /// `dx_cache` gives `f64::NAN` everywhere.
     pub fn new(spectrum: RoadSpectrum, seed: u64, n_bands: usize, dx_cache: f64) -> Self {
         let ratio = HARMONIC_N_MAX / HARMONIC_N_MIN;
-        let edge = |i: usize| HARMONIC_N_MIN * ratio.powf(i as f64 / n_bands as f64);
+        let edge = |i: usize| HARMONIC_N_MIN * math::powf(ratio, i as f64 / n_bands as f64);
         let mut freq = Vec::with_capacity(n_bands);
         let mut amp = Vec::with_capacity(n_bands);
         let mut phase = Vec::with_capacity(n_bands);
@@ -106,7 +107,7 @@ impl HarmonicRoad {
     pub fn height_exact(&self, x: f64) -> f64 {
         let mut q = 0.0;
         for ((&n, &a), &p) in self.freq.iter().zip(&self.amp).zip(&self.phase) {
-            q += a * (TAU * (n * x).rem_euclid(1.0) + p).cos();
+            q += a * math::cos(TAU * (n * x).rem_euclid(1.0) + p);
         }
         q
     }
@@ -129,8 +130,8 @@ impl HarmonicRoad {
             val.fill(0.0);
             slope.fill(0.0);
             for ((&n, &a), &p) in self.freq.iter().zip(&self.amp).zip(&self.phase) {
-                let (mut s, mut c) = (TAU * (n * x0).rem_euclid(1.0) + p).sin_cos();
-                let (sd, cd) = (TAU * n * self.dx).sin_cos();
+                let (mut s, mut c) = math::sin_cos(TAU * (n * x0).rem_euclid(1.0) + p);
+                let (sd, cd) = math::sin_cos(TAU * n * self.dx);
                 // Slope per grid step: d q/d x * dx = -2*pi*n*dx*A*sin.
                 let ds = -TAU * n * self.dx * a;
                 for m in 0..NODES {
@@ -235,7 +236,7 @@ mod tests {
             .map(|i| {
                 -TAU * r.freq[i]
                     * r.amp[i]
-                    * (TAU * (r.freq[i] * 0.5).rem_euclid(1.0) + r.phase[i]).sin()
+                    * math::sin(TAU * (r.freq[i] * 0.5).rem_euclid(1.0) + r.phase[i])
             })
             .sum();
         assert!((g - exact).abs() < 1e-9, "{g} vs {exact}");

@@ -92,7 +92,7 @@ impl RoadSpectrum {
     /// Defined for finite `n > 0`; any other `n` returns `f64::NAN`.
     pub fn psd(&self, n: f64) -> f64 {
         if n > 0.0 && n.is_finite() {
-            self.gd_n0 * (n / N0).powf(-self.w)
+            self.gd_n0 * crate::math::powf(n / N0, -self.w)
         } else {
             f64::NAN
         }

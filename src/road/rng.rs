@@ -42,7 +42,7 @@ pub fn gaussian(seed: u64, stream: u64, index: i64) -> f64 {
     // u1 in (0, 1] so that ln(u1) is finite; u2 in [0, 1).
     let u1 = ((h1 >> 11) + 1) as f64 * TWO_M53;
     let u2 = (h2 >> 11) as f64 * TWO_M53;
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    (-2.0 * crate::math::ln(u1)).sqrt() * crate::math::cos(std::f64::consts::TAU * u2)
 }
 
 #[cfg(test)]

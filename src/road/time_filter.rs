@@ -19,6 +19,7 @@
 
 use super::RoadSpectrum;
 use super::rng::gaussian;
+use crate::math;
 
 /// Stream of the initial value.
 const STREAM_INIT: u64 = 0x7F17_0001;
@@ -66,8 +67,8 @@ impl TimeFilterRoad {
             return;
         }
         let a = self.rate_per_speed * v.abs() * dt;
-        let phi = (-a).exp();
-        let scale = self.sigma * (-(-2.0 * a).exp_m1()).sqrt();
+        let phi = math::exp(-a);
+        let scale = self.sigma * (-math::exp_m1(-2.0 * a)).sqrt();
         let xi = gaussian(self.seed, STREAM_STEP, self.counter as i64);
         self.q = phi * self.q + scale * xi;
         self.counter = self.counter.wrapping_add(1);
@@ -138,7 +139,7 @@ mod tests {
                 prev = f.height();
             }
             let rho = c / s2;
-            let expect = (-2.0 * std::f64::consts::PI * s.n00 * v * dt).exp();
+            let expect = math::exp(-2.0 * std::f64::consts::PI * s.n00 * v * dt);
             let rel = (1.0 - rho) / (1.0 - expect) - 1.0;
             assert!(rel.abs() < 0.1, "dt {dt}: rho {rho} vs {expect}");
         }

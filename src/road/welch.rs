@@ -1,5 +1,6 @@
 //! Welch estimate of a one-sided power spectral density (verification tool, not hot path).
 
+use crate::math;
 use std::f64::consts::TAU;
 
 /// Welch PSD estimate (one-sided, Hann window, 50 % overlap, own radix-2 FFT): returns
@@ -19,7 +20,7 @@ pub fn welch_psd(samples: &[f64], dx: f64, segment_len: usize) -> (Vec<f64>, Vec
     let n = floor_pow2(segment_len.max(2).min(samples.len()));
     let hop = n / 2;
     let window: Vec<f64> = (0..n)
-        .map(|k| 0.5 - 0.5 * (TAU * k as f64 / n as f64).cos())
+        .map(|k| 0.5 - 0.5 * math::cos(TAU * k as f64 / n as f64))
         .collect();
     let sum_w2: f64 = window.iter().map(|w| w * w).sum();
     let fft = Fft::new(n);
@@ -72,7 +73,7 @@ struct Fft {
 impl Fft {
     fn new(n: usize) -> Self {
         let (sin, cos) = (0..n / 2)
-            .map(|k| (-TAU * k as f64 / n as f64).sin_cos())
+            .map(|k| math::sin_cos(-TAU * k as f64 / n as f64))
             .unzip();
         Fft { n, cos, sin }
     }
@@ -122,7 +123,7 @@ pub(crate) fn ratio_and_slope(n: &[f64], g: &[f64], s: &super::RoadSpectrum) -> 
         if (0.05..=2.0).contains(&f) {
             sr += p / s.psd(f);
             cnt += 1.0;
-            let (lx, ly) = (f.ln(), p.ln());
+            let (lx, ly) = (math::ln(f), math::ln(p));
             sx += lx;
             sy += ly;
             sxx += lx * lx;
@@ -147,7 +148,7 @@ mod tests {
         for k in 0..n {
             let (mut sr, mut si) = (0.0, 0.0);
             for (j, &v) in x.iter().enumerate() {
-                let (s, c) = (-TAU * (j * k) as f64 / n as f64).sin_cos();
+                let (s, c) = math::sin_cos(-TAU * (j * k) as f64 / n as f64);
                 sr += v * c;
                 si += v * s;
             }
@@ -164,7 +165,7 @@ mod tests {
         for bin in [50.0, 50.5, 200.25] {
             let f = bin / (nseg as f64 * dx);
             let x: Vec<f64> = (0..40_000)
-                .map(|i| amp * (TAU * f * i as f64 * dx + 0.4).sin() + 0.7)
+                .map(|i| amp * math::sin(TAU * f * i as f64 * dx + 0.4) + 0.7)
                 .collect();
             let (n, g) = welch_psd(&x, dx, nseg);
             assert_eq!(n.len(), nseg / 2 + 1);

@@ -28,7 +28,7 @@ mod tests {
             for k in 0..n {
                 x = super::step(k as f64 * h, &x, h, |_, x| [-x[0]]);
             }
-            (x[0] - (-1.0f64).exp()).abs()
+            (x[0] - crate::math::exp(-1.0f64)).abs()
         };
         let ratio = run(10) / run(20);
         assert!((ratio - 16.0).abs() < 1.0, "{ratio}");

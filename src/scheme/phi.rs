@@ -2,6 +2,7 @@
 //! `phi_{k+1}(x) = (phi_k(x) - 1/k!)/x`, for k up to 4, without cancellation near 0.
 
 use super::SIXTH;
+use crate::math;
 
 /// Powers kept in the Taylor series of `phi4` for `|x| <= 1/2` and for `|x| <= 1` (relative
 /// truncation error below 1e-16 in both ranges).
@@ -61,11 +62,11 @@ pub(super) fn phi_functions(x: f64) -> [f64; 5] {
         let p1 = 1.0 + x * p2;
         [1.0 + x * p1, p1, p2, p3, p4]
     } else {
-        let p1 = x.exp_m1() / x;
+        let p1 = math::exp_m1(x) / x;
         let p2 = (p1 - 1.0) / x;
         let p3 = (p2 - 0.5) / x;
         let p4 = (p3 - 1.0 / 6.0) / x;
-        [x.exp(), p1, p2, p3, p4]
+        [math::exp(x), p1, p2, p3, p4]
     }
 }
 

@@ -60,7 +60,8 @@ impl Simulation {
             a_w_rms,
             a_w_running_rms: self.running_now,
             mtvv: self.running.max(),
-            vdv: x[dynamics::I_AW4].max(0.0).powf(0.25),
+            // The fourth root as two square roots: exact-rounded steps, as the chassis does.
+            vdv: x[dynamics::I_AW4].max(0.0).sqrt().sqrt(),
             crest_factor: if a_w_rms > 0.0 {
                 self.peaks.a_w / a_w_rms
             } else {

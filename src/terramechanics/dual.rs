@@ -7,6 +7,7 @@
 //! At the kinks of non-smooth operations (`abs`, `max`, `clamp`) one side is chosen, as each
 //! method documents.
 
+use crate::math;
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// Number of derivative directions carried.
@@ -52,7 +53,7 @@ impl Dual {
     /// `sin` and `cos` together.
     #[inline]
     pub fn sin_cos(self) -> (Dual, Dual) {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = math::sin_cos(self.v);
         (self.chain(s, c), self.chain(c, -s))
     }
 
@@ -78,15 +79,15 @@ impl Dual {
     /// `asin` (derivative `1/sqrt(1 - x^2)`).
     #[inline]
     pub fn asin(self) -> Dual {
-        self.chain(self.v.asin(), 1.0 / (1.0 - self.v * self.v).sqrt())
+        self.chain(math::asin(self.v), 1.0 / (1.0 - self.v * self.v).sqrt())
     }
 
     /// `x^n` for a constant exponent `n`; derivative 0 at `x = 0`.
     #[inline]
     pub fn powf(self, n: f64) -> Dual {
-        let p = self.v.powf(n);
+        let p = math::powf(self.v, n);
         let slope = if self.v != 0.0 {
-            n * self.v.powf(n - 1.0)
+            n * math::powf(self.v, n - 1.0)
         } else {
             0.0
         };
@@ -96,7 +97,7 @@ impl Dual {
     /// `exp(x) - 1`.
     #[inline]
     pub fn exp_m1(self) -> Dual {
-        self.chain(self.v.exp_m1(), self.v.exp())
+        self.chain(math::exp_m1(self.v), math::exp(self.v))
     }
 
     /// `|x|`; derivative 0 at `x = 0` (the mean of the two one-sided derivatives, what a
@@ -280,14 +281,14 @@ mod tests {
         let x = Dual::variable(0.3, 0);
         let y = Dual::variable(-1.7, 1);
         let f = (x * y).sin() + x.sqrt() * 2.0 - (1.0 - x).powf(1.6) + y.abs();
-        let dfx = y.v * (x.v * y.v).cos() + 1.0 / x.v.sqrt() + 1.6 * (1.0 - x.v).powf(0.6);
-        let dfy = x.v * (x.v * y.v).cos() - 1.0;
+        let dfx = y.v * math::cos(x.v * y.v) + 1.0 / x.v.sqrt() + 1.6 * math::powf(1.0 - x.v, 0.6);
+        let dfy = x.v * math::cos(x.v * y.v) - 1.0;
         assert!((f.partial(0) - dfx).abs() < 1e-14);
         assert!((f.partial(1) - dfy).abs() < 1e-14);
         let g = x.asin() + (-x).exp_m1() * x.cos();
         let dg = 1.0 / (1.0 - 0.09f64).sqrt()
-            - (-0.3f64).exp() * 0.3f64.cos()
-            - (-0.3f64).exp_m1() * 0.3f64.sin();
+            - math::exp(-0.3f64) * math::cos(0.3f64)
+            - math::exp_m1(-0.3f64) * math::sin(0.3f64);
         assert!((g.partial(0) - dg).abs() < 1e-14);
         assert_eq!(g.partial(1), 0.0);
         // Kinks: the documented sides.

@@ -2,6 +2,7 @@
 //! `Fz = F * sqrt(2r) * b * ks * z^(n + 1/2)`.
 
 use super::quadrature::{UNIT_NODES, UNIT_WEIGHTS};
+use crate::math;
 
 /// The load law of the point soil contact, `Fz = F*sqrt(2r)*b*ks*z^(n+1/2)` (generated from the
 /// FMU's enumeration type `LoadLaw`, whose item descriptions give each `F`).
@@ -26,7 +27,7 @@ fn mean_power(n: f64, c: f64) -> f64 {
         let v4 = v2 * v2;
         let one_minus_u = a * v4;
         let base = one_minus_u * (2.0 - one_minus_u);
-        sum += w * base.powf(n) * 4.0 * v2 * v;
+        sum += w * math::powf(base, n) * 4.0 * v2 * v;
     }
     sum
 }
@@ -62,7 +63,7 @@ pub fn wong_reece_load_factor_dc(n: f64, c: f64) -> f64 {
         let base = one_minus_u * (2.0 - one_minus_u);
         // d base / d a = 2 v^4 (1 - a v^4), d a / d c = -1.
         let dbase = 2.0 * v4 * (1.0 - one_minus_u);
-        sum -= w * n * base.powf(n - 1.0) * dbase * 4.0 * v2 * v;
+        sum -= w * n * math::powf(base, n - 1.0) * dbase * 4.0 * v2 * v;
     }
     sum
 }
@@ -74,11 +75,11 @@ mod tests {
     /// Independent reference: u = sin(t) turns the integral into integral cos^(2n+1)(t) dt over
     /// [asin c, pi/2]; composite Simpson with many panels.
     fn reference(n: f64, c: f64) -> f64 {
-        let a = c.asin();
+        let a = math::asin(c);
         let b = std::f64::consts::FRAC_PI_2;
         let m = 200_000;
         let h = (b - a) / m as f64;
-        let f = |t: f64| t.cos().max(0.0).powf(2.0 * n + 1.0);
+        let f = |t: f64| math::powf(math::cos(t).max(0.0), 2.0 * n + 1.0);
         let mut s = f(a) + f(b);
         for i in 1..m {
             let t = a + h * i as f64;
@@ -105,7 +106,8 @@ mod tests {
     fn general_n_matches_high_resolution_reference() {
         // Exact for n = 1/2: integral_c^1 sqrt(1-u^2) du = pi/4 - (c sqrt(1-c^2) + asin c)/2.
         for c in [0.0f64, 0.43, 0.75] {
-            let exact = (std::f64::consts::FRAC_PI_4 - 0.5 * (c * (1.0 - c * c).sqrt() + c.asin()))
+            let exact = (std::f64::consts::FRAC_PI_4
+                - 0.5 * (c * (1.0 - c * c).sqrt() + math::asin(c)))
                 / (1.0 - c);
             let f = wong_reece_load_factor(0.5, c);
             assert!((f - exact).abs() < 1e-12, "n=0.5 c={c}: {f} vs {exact}");

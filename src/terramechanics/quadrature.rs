@@ -80,7 +80,7 @@ mod tests {
         for (i, (&x_tab, &w_tab)) in HALF_NODES.iter().zip(HALF_WEIGHTS.iter()).enumerate() {
             // Root number 8 - i counted from +1 downwards.
             let k = 8 - i;
-            let mut x = (std::f64::consts::PI * (k as f64 - 0.25) / 16.5).cos();
+            let mut x = crate::math::cos(std::f64::consts::PI * (k as f64 - 0.25) / 16.5);
             for _ in 0..50 {
                 let (p, dp) = legendre(16, x);
                 x -= p / dp;

@@ -61,9 +61,12 @@ mod tests {
 
     #[test]
     fn power_law_root() {
-        let g = |z: f64| (1000.0 * z.powf(1.5), 1500.0 * z.sqrt());
+        let g = |z: f64| (1000.0 * crate::math::powf(z, 1.5), 1500.0 * z.sqrt());
         let z = solve_increasing(g, 10.0, 0.0, 1.0, 0.9).unwrap();
-        assert!((z - 0.01f64.powf(1.0 / 1.5)).abs() < 1e-14, "{z}");
+        assert!(
+            (z - crate::math::powf(0.01f64, 1.0 / 1.5)).abs() < 1e-14,
+            "{z}"
+        );
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! integrator's right-hand side calls: every constant is precomputed in [`WheelSoil::new`] and the
 //! closed-form laws cost one `powf` (none for n = 1) per call, without allocation.
 
+use crate::math;
 use std::cell::Cell;
 
 use super::dual::Dual;
@@ -78,9 +79,9 @@ impl WheelSoil {
                 r,
                 b,
                 n,
-                ks_rn: ks * r.powf(n),
+                ks_rn: ks * math::powf(r, n),
                 cohesion: soil.cohesion,
-                tan_phi: soil.phi.tan(),
+                tan_phi: math::tan(soil.phi),
                 shear_modulus: soil.shear_modulus,
                 c1,
                 c2,
@@ -205,7 +206,7 @@ impl WheelSoil {
         if self.n_is_one {
             z * z.sqrt()
         } else {
-            z.powf(self.exponent)
+            math::powf(z, self.exponent)
         }
     }
 
@@ -305,7 +306,11 @@ impl WheelSoil {
             return 0.0;
         }
         let n1 = self.soil.n + 1.0;
-        let zn1 = if self.n_is_one { z * z } else { z.powf(n1) };
+        let zn1 = if self.n_is_one {
+            z * z
+        } else {
+            math::powf(z, n1)
+        };
         self.b * self.ks * zn1 / n1
     }
 
@@ -346,7 +351,7 @@ impl WheelSoil {
             return Ok(0.0);
         }
         let coef = self.closed_form_coef(slip);
-        let closed = (weight / coef).powf(1.0 / self.exponent);
+        let closed = math::powf(weight / coef, 1.0 / self.exponent);
         let r = self.r;
         if self.law != LoadLaw::WongReeceQuadrature {
             if !(closed.is_finite() && closed > 0.0) {
@@ -441,7 +446,7 @@ impl WheelSoil {
         if self.n_is_one {
             1.5 * z.sqrt()
         } else {
-            self.exponent * z.powf(self.exponent - 1.0)
+            self.exponent * math::powf(z, self.exponent - 1.0)
         }
     }
 
@@ -520,7 +525,7 @@ impl WheelSoil {
         let zn = if self.n_is_one {
             z
         } else {
-            z.powf(self.soil.n)
+            math::powf(z, self.soil.n)
         };
         self.b * self.ks * zn
     }
@@ -782,7 +787,7 @@ mod tests {
                 // Rc is the work of the pressure b*ks*z^n per unit travel: integral_0^z.
                 // u = z v^2 removes the u^n endpoint behaviour for the reference quadrature.
                 let work = super::super::quadrature::integrate(
-                    |v: f64| w.b() * w.ks() * (z * v * v).powf(n) * 2.0 * z * v,
+                    |v: f64| w.b() * w.ks() * math::powf(z * v * v, n) * 2.0 * z * v,
                     0.0,
                     1.0,
                 );

@@ -4,6 +4,7 @@
 
 use super::dual::Dual;
 use super::quadrature::{UNIT_NODES, UNIT_WEIGHTS};
+use crate::math;
 
 /// Forces of the Wong-Reece stress integral on the wheel.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,7 +52,7 @@ pub struct StressParams {
 /// Entry angle `theta1 = acos(1 - z/r)`, rad, for sinkage z in [0, 2r], computed as
 /// `2*asin(sqrt(z/(2r)))` (no cancellation for small z); z is clamped to [0, 2r].
 pub fn entry_angle(z: f64, r: f64) -> f64 {
-    2.0 * (z / (2.0 * r)).clamp(0.0, 1.0).sqrt().asin()
+    2.0 * math::asin((z / (2.0 * r)).clamp(0.0, 1.0).sqrt())
 }
 
 /// Janosi-Hanamoto shear stress, Pa, for shear strength `strength` (Pa), shear displacement j (m)
@@ -59,7 +60,7 @@ pub fn entry_angle(z: f64, r: f64) -> f64 {
 /// for j < 0 (braking) the stress is reversed and bounded by the strength, where the literal
 /// `1 - exp(-j/K)` would grow without bound (and overflow).
 fn janosi_shear(strength: f64, j: f64, k: f64) -> f64 {
-    let mobilised = -(-j.abs() / k).exp_m1();
+    let mobilised = -math::exp_m1(-j.abs() / k);
     strength * mobilised.copysign(j)
 }
 
@@ -85,7 +86,7 @@ pub fn stress_integral(p: &StressParams, z: f64, slip: f64, shear: bool) -> Wong
     // Integrand contributions at angle t with weight wj (quadrature weight times Jacobian).
     // `theta1 - t` and `sin(theta1) - sin(t)` are passed in cancellation-free form.
     let mut add = |t: f64, wj: f64, sigma: f64, gap: f64, sin_gap: f64| {
-        let (sin_t, cos_t) = t.sin_cos();
+        let (sin_t, cos_t) = math::sin_cos(t);
         let tau = if shear {
             let j = p.r * (gap - one_minus_s * sin_gap);
             janosi_shear(p.cohesion + sigma * p.tan_phi, j, p.shear_modulus)
@@ -101,16 +102,16 @@ pub fn stress_integral(p: &StressParams, z: f64, slip: f64, shear: bool) -> Wong
         // Front node: theta1 - t = d. cos t - cos theta1 = 2 sin(theta1 - d/2) sin(d/2) and
         // sin theta1 - sin t = 2 cos(theta1 - d/2) sin(d/2).
         let d = front * v2;
-        let (sh, ch) = (theta1 - 0.5 * d).sin_cos();
-        let sd = (0.5 * d).sin();
+        let (sh, ch) = math::sin_cos(theta1 - 0.5 * d);
+        let sd = math::sin(0.5 * d);
         let arg = (2.0 * sh * sd).max(0.0);
-        let sigma = p.ks_rn * if n_is_one { arg } else { arg.powf(p.n) };
+        let sigma = p.ks_rn * if n_is_one { arg } else { math::powf(arg, p.n) };
         add(theta1 - d, w * 2.0 * front * v, sigma, d, 2.0 * ch * sd);
         // Rear node t = thetaM v^2: sigma2(t) = sigma1 at the front node of the same v.
         if theta_m > 0.0 {
             let t = theta_m * v2;
             let e = theta1 - t;
-            let sin_gap = 2.0 * (theta1 - 0.5 * e).cos() * (0.5 * e).sin();
+            let sin_gap = 2.0 * math::cos(theta1 - 0.5 * e) * math::sin(0.5 * e);
             add(t, w * 2.0 * theta_m * v, sigma, e, sin_gap);
         }
     }
@@ -138,10 +139,10 @@ pub struct WongReeceDuals {
 /// (slope `exp(-|j|/K)/K`), so its derivative needs no choice of side.
 fn janosi_shear_dual(strength: Dual, j: Dual, k: f64) -> Dual {
     let e = -j.v.abs() / k;
-    let mobilised = -e.exp_m1();
+    let mobilised = -math::exp_m1(e);
     let signed = Dual {
         v: mobilised.copysign(j.v),
-        d: j.d.map(|x| e.exp() / k * x),
+        d: j.d.map(|x| math::exp(e) / k * x),
     };
     strength * signed
 }
@@ -218,9 +219,9 @@ mod tests {
             r,
             b,
             n,
-            ks_rn: ks * r.powf(n),
+            ks_rn: ks * math::powf(r, n),
             cohesion: 170.0,
-            tan_phi: 35f64.to_radians().tan(),
+            tan_phi: math::tan(35f64.to_radians()),
             shear_modulus: 0.0178,
             c1: 0.43,
             c2: 0.32,
@@ -230,21 +231,22 @@ mod tests {
     /// The formulas of MODEL.md 2.1 taken literally (acos, sigma1/sigma2 as written, literal
     /// Janosi for j >= 0), composite Simpson with many panels per region.
     fn literal(p: &StressParams, z: f64, s: f64) -> WongReeceForces {
-        let theta1 = (1.0 - z / p.r).acos();
+        let theta1 = math::acos(1.0 - z / p.r);
         let theta2 = 0.0;
         let theta_m = (p.c1 + p.c2 * s.abs()) * theta1;
-        let sigma1 = |t: f64| p.ks_rn * (t.cos() - theta1.cos()).max(0.0).powf(p.n);
+        let sigma1 =
+            |t: f64| p.ks_rn * math::powf((math::cos(t) - math::cos(theta1)).max(0.0), p.n);
         let sigma2 = |t: f64| {
             let a = theta1 - (t - theta2) / (theta_m - theta2) * (theta1 - theta_m);
-            p.ks_rn * (a.cos() - theta1.cos()).max(0.0).powf(p.n)
+            p.ks_rn * math::powf((math::cos(a) - math::cos(theta1)).max(0.0), p.n)
         };
         let tau = |t: f64, sg: f64| {
-            let j = p.r * ((theta1 - t) - (1.0 - s) * (theta1.sin() - t.sin()));
+            let j = p.r * ((theta1 - t) - (1.0 - s) * (math::sin(theta1) - math::sin(t)));
             let strength = p.cohesion + sg * p.tan_phi;
             if j >= 0.0 {
-                strength * (1.0 - (-j / p.shear_modulus).exp())
+                strength * (1.0 - math::exp(-j / p.shear_modulus))
             } else {
-                -strength * (1.0 - (j / p.shear_modulus).exp())
+                -strength * (1.0 - math::exp(j / p.shear_modulus))
             }
         };
         let simpson = |f: &dyn Fn(f64) -> [f64; 3], a: f64, b: f64| {
@@ -269,12 +271,20 @@ mod tests {
         let f1 = |t: f64| {
             let sg = sigma1(t);
             let ta = tau(t, sg);
-            [sg * t.cos() + ta * t.sin(), ta * t.cos() - sg * t.sin(), ta]
+            [
+                sg * math::cos(t) + ta * math::sin(t),
+                ta * math::cos(t) - sg * math::sin(t),
+                ta,
+            ]
         };
         let f2 = |t: f64| {
             let sg = sigma2(t);
             let ta = tau(t, sg);
-            [sg * t.cos() + ta * t.sin(), ta * t.cos() - sg * t.sin(), ta]
+            [
+                sg * math::cos(t) + ta * math::sin(t),
+                ta * math::cos(t) - sg * math::sin(t),
+                ta,
+            ]
         };
         let a = simpson(&f1, theta_m, theta1);
         let bb = simpson(&f2, theta2, theta_m);
@@ -331,11 +341,11 @@ mod tests {
         let z = 0.03;
         let f = stress_integral(&p, z, -1.0, true);
         let theta1 = entry_angle(z, p.r);
-        let sigma_max = p.ks_rn * (1.0 - theta1.cos());
+        let sigma_max = p.ks_rn * (1.0 - math::cos(theta1));
         let bound = p.b * p.r * p.r * theta1 * (p.cohesion + sigma_max * p.tan_phi);
         assert!(f.torque < 0.0 && f.torque > -bound, "{f:?}, bound {bound}");
         assert!(f.vertical_load > 0.0 && f.drawbar_pull.is_finite());
         assert!((entry_angle(0.41, 0.41) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
-        assert!((entry_angle(1e-3, 0.41) - (1.0 - 1e-3 / 0.41f64).acos()).abs() < 1e-12);
+        assert!((entry_angle(1e-3, 0.41) - math::acos(1.0 - 1e-3 / 0.41f64)).abs() < 1e-12);
     }
 }

@@ -53,7 +53,7 @@ impl PressureLaw {
     /// compute the `powf` on both sides of it and select).
     #[inline(never)]
     fn power(&self, z: f64) -> f64 {
-        self.ks * z.powf(self.n)
+        self.ks * crate::math::powf(z, self.n)
     }
 
     /// The pressure `p_u` Pa a node remembers with deepest sinkage `zu` m (>= 0): the virgin
