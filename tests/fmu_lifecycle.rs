@@ -405,11 +405,19 @@ fn guid_of_the_xml_is_the_binarys() {
 fn archive_layout_follows_the_standard() {
     let names = common::fmu::zip_entry_names(fmu_path()).expect("list the .fmu");
     let so = format!("binaries/linux64/{}.so", md::MODEL_IDENTIFIER);
-    for required in [
+    let dll = format!("binaries/win64/{}.dll", md::MODEL_IDENTIFIER);
+    // The suite requires the Windows binary (tests/run_all.sh sets LUNAR_FMU_WIN64=require);
+    // a local `--host-only` build packages linux64 alone.
+    let win64_required = std::env::var("LUNAR_FMU_WIN64").as_deref() == Ok("require");
+    let mut required = vec![
         "modelDescription.xml",
         so.as_str(),
         "documentation/index.html",
-    ] {
+    ];
+    if win64_required {
+        required.push(dll.as_str());
+    }
+    for required in required {
         assert!(
             names.iter().any(|n| n == required),
             "{required} missing from the .fmu: {names:?}"
@@ -443,7 +451,9 @@ fn archive_layout_follows_the_standard() {
             assert!(
                 rest.is_empty()
                     || rest == "linux64/"
-                    || rest == format!("linux64/{}.so", md::MODEL_IDENTIFIER),
+                    || rest == "win64/"
+                    || rest == format!("linux64/{}.so", md::MODEL_IDENTIFIER)
+                    || rest == format!("win64/{}.dll", md::MODEL_IDENTIFIER),
                 "unexpected binary entry {n:?}"
             );
         }
@@ -452,6 +462,10 @@ fn archive_layout_follows_the_standard() {
     assert_eq!(unique.len(), names.len(), "duplicate entries: {names:?}");
     let so_bytes = common::fmu::zip_entry(fmu_path(), &so).expect("read the .so entry");
     assert!(so_bytes.starts_with(b"\x7fELF"), "{so} is not an ELF file");
+    if names.contains(&dll) {
+        let dll_bytes = common::fmu::zip_entry(fmu_path(), &dll).expect("read the .dll entry");
+        assert!(dll_bytes.starts_with(b"MZ"), "{dll} is not a PE file");
+    }
     let doc = String::from_utf8(
         common::fmu::zip_entry(fmu_path(), "documentation/index.html").expect("index.html"),
     )
@@ -466,6 +480,10 @@ fn archive_layout_follows_the_standard() {
 }
 
 #[test]
+#[cfg_attr(
+    windows,
+    ignore = "reads the ELF binary with objdump; the DLL's imports are checked by packaging (pe.rs)"
+)]
 fn the_library_depends_only_on_libc_libm_libgcc_s_and_the_loader() {
     let out = std::process::Command::new("objdump")
         .arg("-p")

@@ -28,7 +28,7 @@ mod misuse;
 
 use std::fmt::Write as _;
 
-use common::fmu::{WORKSPACE_FMUS, WorkspaceFmu, target_dir, workspace_fmu};
+use common::fmu::{WORKSPACE_FMUS, WorkspaceFmu, workspace_fmu};
 use common::model::Base;
 use common::run::{Inst, Trace, expect_ok, initialize, read_var};
 use misuse::calls::{
@@ -403,7 +403,7 @@ fn workspace_fmus_are_the_packaged_ones() {
     for id in WORKSPACE_FMUS {
         workspace_fmu(id);
     }
-    let dir = target_dir().join("fmu");
+    let dir = common::fmu::archive_dir();
     let mut packaged: Vec<String> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("read {}: {e}", dir.display()))
         .filter_map(|e| {

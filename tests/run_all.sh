@@ -10,13 +10,17 @@ command -v cargo >/dev/null || export PATH="$HOME/.cargo/bin:$PATH"
 
 step() { printf '\n=== %s\n' "$*"; }
 
+# Every FMU carries linux64 and win64 binaries here: a win64 toolchain that cannot be made fails
+# the suite (a local build without it says so and packages linux64 alone).
+export LUNAR_FMU_WIN64=require
+
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
 step "cargo clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
-step "build the FMU (target/fmu/LunarRoverQuarterCar.fmu)"
+step "build the FMUs (target/fmu/*.fmu: linux64 and win64 binaries; the win64 toolchain is made on first use)"
 cargo run --release --quiet -p packaging -- build
 
 step "cargo test (workspace)"
@@ -57,6 +61,9 @@ rover_out="$(mktemp -d)"
 cargo run --release --quiet -p packaging -- rover --stop 2 --out "$rover_out" | grep -v "^binary \|^fmu: \|^cross-check"
 test -s "$rover_out/LunarRover.svg" && test -s "$rover_out/LunarRover.csv"
 rm -rf "$rover_out"
+
+step "the win64 binaries under Wine (suites cross-compiled for Windows; the same numbers and portable states on both platforms)"
+bash tests/win64/run.sh
 
 step "valgrind memcheck of a full lifecycle through the C ABI"
 bash tests/valgrind.sh

@@ -6,7 +6,7 @@
 
 use crate::sim::{self, Channel};
 use crate::vars::Setting;
-use crate::{Paths, check_binary, doc, fmu_zip, portable, report, svg};
+use crate::{Paths, doc, fmu_zip, portable, report, svg, win64};
 use model_description::table::ModelTable;
 use std::path::PathBuf;
 
@@ -108,13 +108,17 @@ impl Component {
     }
 }
 
-/// Builds, checks, documents and zips the FMU of `c`; returns its path.
-pub fn build(paths: &Paths, kind: portable::BuildKind, c: &Component) -> Result<PathBuf, String> {
+/// Builds, checks, documents and zips the FMU of `c` (with its DLL of `win`, when there is
+/// one); returns its path.
+pub fn build(
+    paths: &Paths,
+    kind: portable::BuildKind,
+    win: Option<&win64::Win64Build>,
+    c: &Component,
+) -> Result<PathBuf, String> {
     let id = c.table.model_identifier;
     c.check()?;
-    let so = portable::build_library(&paths.workspace, &paths.target, c.library_crate, kind)?;
-    let so_bytes = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
-    let max_glibc = check_binary(&so, &so_bytes, kind)?.doc_text();
+    let (so, bins) = crate::binaries(paths, kind, win, c.library_crate)?;
     let lib = fmi2_importer::FmuLibrary::load(&so)?;
     let resources = sim::file_uri(&paths.target.join("fmu").join("resources"));
     let channels: Vec<Channel> = c
@@ -151,15 +155,19 @@ pub fn build(paths: &Paths, kind: portable::BuildKind, c: &Component) -> Result<
         &doc::DocContext {
             plot_svg: &plot,
             summary: &summary,
-            max_glibc: &max_glibc,
+            binaries: &bins,
             reference_files: None,
             model_exchange: None,
         },
     );
     let fmu = fmu_path(paths, id);
-    let entries = fmu_zip::fmu_entries(id, c.xml, so_bytes, html);
+    let entries = fmu_zip::fmu_entries(id, c.xml, &bins, html);
     fmu_zip::write_zip_checked(&fmu, &entries)?;
-    println!("fmu: {}", fmu.display());
+    println!(
+        "fmu: {} ({})",
+        fmu.display(),
+        fmu_zip::platforms(&bins).join(", ")
+    );
     Ok(fmu)
 }
 

@@ -7,11 +7,14 @@
 //!     LunarRoverQuarterCar_in.csv  README.md
 //! ```
 //!
-//! so that any tool can rerun the FMU and compare (`python -m fmpy.cross_check.validate_vendor_repo`
-//! checks the tree). `_ref.csv` holds [`REF_SIGNALS`] every [`REF_EVERY`] communication points
-//! (the rules cap a CSV at 1 MB); `_in.csv` gives every input at every communication point, with
-//! `q_ext` equal to the road height `q` of the reference run, so the same file also drives the
-//! external road (`road_method = external`) over the default road.
+//! for each platform the FMU carries (`linux64`, and `win64` with the reference computed by the
+//! Windows binary under Wine), so that any tool can rerun the FMU and compare (`python -m
+//! fmpy.cross_check.validate_vendor_repo` checks the tree). `_ref.csv` holds [`REF_SIGNALS`] at
+//! every communication point of the `StepSize` of `_ref.opt` (a rerun at that step compares
+//! sample for sample; the rules cap a CSV at 1 MiB, which bounds the signals to four at full
+//! precision); `_in.csv` gives every input at every communication point, with `q_ext` equal to
+//! the road height `q` of the reference run, so the same file also drives the external road
+//! (`road_method = external`) over the default road.
 
 use crate::sim::{Channel, RunOutput, Trajectory};
 use crate::svg::{Figure, PALETTE, Panel, Series};
@@ -26,9 +29,14 @@ pub const TOOL: &str = "lunar_rover_packaging";
 /// The exporting tool's version in the tree: this packaging tool's version.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// The key signals of the reference result (all Real outputs): positions, road, sinkage,
-/// contact force, deflection, accelerations and two ride metrics.
-pub const REF_SIGNALS: [&str; 10] = [
+/// The signals of `_ref.csv` (Real outputs): the sprung mass and the wheel, the contact force
+/// (its spikes at touchdown) and the ride metric.
+pub const REF_SIGNALS: [&str; 4] = ["y1", "y2", "Fz", "a_w_rms"];
+
+/// The signals recorded by the reference run and plotted in the documentation's reference
+/// figure: positions, road, sinkage, contact force, deflection, accelerations and two ride
+/// metrics ([`REF_SIGNALS`] among them).
+pub const PLOT_SIGNALS: [&str; 10] = [
     "y1",
     "y2",
     "q",
@@ -41,12 +49,8 @@ pub const REF_SIGNALS: [&str; 10] = [
     "airborne_fraction",
 ];
 
-/// `_ref.csv` keeps every `REF_EVERY`-th communication point (10 ms at the default 1 ms step:
-/// 1001 rows, about 0.2 MB; every point would be 2 MB, over the 1 MB of the rules).
-pub const REF_EVERY: usize = 10;
-
-/// The largest CSV the cross-check rules accept, bytes.
-pub const MAX_CSV_BYTES: usize = 1_000_000;
+/// The largest CSV the cross-check rules accept, bytes (fmpy's validator reads at most 1 MiB).
+pub const MAX_CSV_BYTES: usize = 1 << 20;
 
 /// The inputs written to `_in.csv`, in order.
 pub const INPUTS: [&str; 4] = ["v", "q_ext", "F_ext", "s"];
@@ -59,10 +63,10 @@ pub fn doc_file_names() -> (String, String) {
     )
 }
 
-/// The channels of the reference run: [`REF_SIGNALS`] then [`INPUTS`] (inputs read back with
+/// The channels of the reference run: [`PLOT_SIGNALS`] then [`INPUTS`] (inputs read back with
 /// fmi2GetReal, so `_in.csv` holds what the FMU used).
 pub fn channels() -> Result<Vec<Channel>, String> {
-    REF_SIGNALS
+    PLOT_SIGNALS
         .iter()
         .chain(INPUTS.iter())
         .map(|n| {
@@ -129,9 +133,9 @@ fn cross_check_csv(traj: &Trajectory, names: &[&str], every: usize) -> Result<St
     Ok(o)
 }
 
-/// `_ref.csv`: [`REF_SIGNALS`] every [`REF_EVERY`] points.
+/// `_ref.csv`: [`REF_SIGNALS`] at every communication point.
 pub fn ref_csv(traj: &Trajectory) -> Result<String, String> {
-    cross_check_csv(traj, &REF_SIGNALS, REF_EVERY).map_err(|e| format!("_ref.csv: {e}"))
+    cross_check_csv(traj, &REF_SIGNALS, 1).map_err(|e| format!("_ref.csv: {e}"))
 }
 
 /// `_in.csv`: [`INPUTS`] at every communication point, `q_ext` set to the road height `q` of
@@ -176,9 +180,9 @@ pub fn ref_figure(traj: &Trajectory) -> Result<Figure, String> {
     };
     Ok(Figure {
         title: format!(
-            "{}: reference result of the DefaultExperiment ({} signals)",
+            "{}: reference run of the DefaultExperiment ({} signals)",
             md::MODEL_IDENTIFIER,
-            REF_SIGNALS.len()
+            PLOT_SIGNALS.len()
         ),
         x_label: "time, s".into(),
         x: traj.time.clone(),
@@ -210,6 +214,7 @@ pub fn ref_figure(traj: &Trajectory) -> Result<Figure, String> {
 }
 
 /// The reference files derived from one run of the DefaultExperiment.
+#[derive(Clone)]
 pub struct Reference {
     /// `_ref.csv` text.
     pub ref_csv: String,
@@ -234,19 +239,19 @@ impl Reference {
     }
 }
 
-/// The model directory of the tree below `root`.
-pub fn model_dir(root: &Path) -> PathBuf {
+/// The model directory of the tree below `root` for `platform` (`linux64`, `win64`).
+pub fn model_dir(root: &Path, platform: &str) -> PathBuf {
     root.join("fmus")
         .join("2.0")
         .join("cs")
-        .join("linux64")
+        .join(platform)
         .join(TOOL)
         .join(VERSION)
         .join(md::MODEL_IDENTIFIER)
 }
 
-/// The tree's `README.md`.
-fn readme(exp: &crate::sim::Experiment, glibc: &str) -> String {
+/// The tree's `README.md` for `platform`, whose binary `binary` describes.
+fn readme(exp: &crate::sim::Experiment, platform: &str, binary: &str) -> String {
     let id = md::MODEL_IDENTIFIER;
     let external = md::enum_type("RoadMethod")
         .and_then(|t| t.item_by_name("external"))
@@ -254,13 +259,14 @@ fn readme(exp: &crate::sim::Experiment, glibc: &str) -> String {
         .unwrap_or(0);
     format!(
         "# {id}: cross-check files\n\n\
-         FMI 2.0 Co-Simulation FMU for linux64 (binary: {glibc}), exported by {TOOL} {VERSION}.\n\n\
+         FMI 2.0 Co-Simulation FMU for {platform} (binary: {binary}), exported by {TOOL} {VERSION}; \
+         the reference was computed by the {platform} binary.\n\n\
          - `{id}.fmu`: the FMU.\n\
          - `{id}_ref.opt`: the DefaultExperiment: start {start} s, stop {stop} s, communication step {step} s, \
          relative tolerance {tol}.\n\
          - `{id}_ref.csv`: the reference result of that experiment with every parameter at its start value \
          (class E road, seed 1, 10 km/h on lunar nominal soil, paper load law), computed by stepping the FMU \
-         with fixed steps of {step} s from {start} s; {n} signals ({signals}) every {every} steps.\n\
+         with fixed steps of {step} s from {start} s; {n} signals ({signals}) at every step.\n\
          - `{id}_in.csv`: the inputs at every communication point: `v` = 10/3.6 m/s, `F_ext` = 0, `s` = 0 \
          (their start values) and `q_ext` = the road height `q` of the reference run. With the default \
          `road_method` (ar1) the FMU ignores `q_ext`; with `road_method` = external ({external}) it drives \
@@ -276,36 +282,51 @@ fn readme(exp: &crate::sim::Experiment, glibc: &str) -> String {
         tol = exp.tolerance.unwrap_or(1e-4),
         n = REF_SIGNALS.len(),
         signals = REF_SIGNALS.join(", "),
-        every = REF_EVERY,
     )
 }
 
-/// Writes the tree below `root` (replacing a previous one): the FMU at `fmu`, the reference
-/// files and the README. Returns the model directory.
+/// One platform's part of the tree: its name, the reference its binary computed and what the
+/// README says of the binary.
+pub struct PlatformReference<'a> {
+    /// `linux64` or `win64`.
+    pub platform: &'a str,
+    /// The reference files of that platform's run.
+    pub reference: &'a Reference,
+    /// The binary, for the README (its GLIBC baseline, its Windows imports).
+    pub binary: &'a str,
+}
+
+/// Writes the tree below `root` (replacing a previous one): for each platform the FMU at `fmu`,
+/// the reference files and the README. Returns the model directory of the first platform.
 pub fn write_tree(
     root: &Path,
     fmu: &Path,
-    reference: &Reference,
+    platforms: &[PlatformReference<'_>],
     exp: &crate::sim::Experiment,
-    glibc: &str,
 ) -> Result<PathBuf, String> {
     let id = md::MODEL_IDENTIFIER;
+    let first = platforms
+        .first()
+        .ok_or("no platform for the cross-check tree")?;
     let partial = root.with_extension(format!("partial.{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&partial);
-    let dir = model_dir(&partial);
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let copy = dir.join(format!("{id}.fmu"));
-    std::fs::copy(fmu, &copy)
-        .map_err(|e| format!("cannot copy {} to {}: {e}", fmu.display(), copy.display()))?;
-    let files = [
-        (format!("{id}_ref.csv"), reference.ref_csv.as_str()),
-        (format!("{id}_in.csv"), reference.in_csv.as_str()),
-        (format!("{id}_ref.opt"), reference.ref_opt.as_str()),
-        ("README.md".to_string(), &readme(exp, glibc)),
-    ];
-    for (name, text) in &files {
-        let p = dir.join(name);
-        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    for p in platforms {
+        let dir = model_dir(&partial, p.platform);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let copy = dir.join(format!("{id}.fmu"));
+        std::fs::copy(fmu, &copy)
+            .map_err(|e| format!("cannot copy {} to {}: {e}", fmu.display(), copy.display()))?;
+        let files = [
+            (format!("{id}_ref.csv"), p.reference.ref_csv.as_str()),
+            (format!("{id}_in.csv"), p.reference.in_csv.as_str()),
+            (format!("{id}_ref.opt"), p.reference.ref_opt.as_str()),
+            ("README.md".to_string(), &readme(exp, p.platform, p.binary)),
+        ];
+        for (name, text) in &files {
+            let f = dir.join(name);
+            std::fs::write(&f, text).map_err(|e| format!("cannot write {}: {e}", f.display()))?;
+        }
     }
     // Several packaging runs may finish at once (the tests run two): the old tree is moved
     // aside by an atomic rename before it is removed, and the new one renamed into place,
@@ -319,7 +340,7 @@ pub fn write_tree(
             }
         }
         match std::fs::rename(&partial, root) {
-            Ok(()) => return Ok(model_dir(root)),
+            Ok(()) => return Ok(model_dir(root, first.platform)),
             Err(e) => last = e.to_string(),
         }
     }
@@ -337,7 +358,7 @@ mod tests {
     use crate::sim::Experiment;
 
     fn traj(n: usize) -> Trajectory {
-        let names: Vec<String> = REF_SIGNALS
+        let names: Vec<String> = PLOT_SIGNALS
             .iter()
             .chain(INPUTS.iter())
             .map(|s| s.to_string())
@@ -356,9 +377,10 @@ mod tests {
     #[test]
     fn channels_are_outputs_then_inputs() {
         let c = channels().expect("channels");
-        assert_eq!(c.len(), REF_SIGNALS.len() + INPUTS.len());
+        assert_eq!(c.len(), PLOT_SIGNALS.len() + INPUTS.len());
         assert_eq!(c[0].name(), "y1");
-        assert_eq!(c[REF_SIGNALS.len()].name(), "v");
+        assert_eq!(c[PLOT_SIGNALS.len()].name(), "v");
+        assert!(REF_SIGNALS.iter().all(|s| PLOT_SIGNALS.contains(s)));
     }
 
     #[test]
@@ -366,25 +388,28 @@ mod tests {
         let text = ref_csv(&traj(10001)).expect("csv");
         let mut lines = text.lines();
         let header = lines.next().expect("header");
-        assert!(header.starts_with("\"time\",\"y1\",\"y2\""), "{header}");
-        assert_eq!(header.matches(',').count(), REF_SIGNALS.len());
+        assert_eq!(header, "\"time\",\"y1\",\"y2\",\"Fz\",\"a_w_rms\"");
         let rows: Vec<Vec<f64>> = lines
             .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
             .collect();
-        assert_eq!(rows.len(), 1001);
+        // every communication point: 10 s at 1 ms
+        assert_eq!(rows.len(), 10001);
         assert_eq!(rows[0][0], 0.0);
-        assert_eq!(rows[1000][0], 10.0);
+        assert_eq!(rows[10000][0], 10.0);
         assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
         // values read back exactly (shortest round-trip representation)
-        assert_eq!(rows[7][1], 0.07 * 0.0 + 0.1);
-        assert_eq!(rows[7][2], 0.07 + 0.1);
+        let t7 = 7.0 * 1e-3;
+        assert_eq!(rows[7][1], t7 * 0.0 + 0.1);
+        assert_eq!(rows[7][2], t7 + 0.1);
         assert!(text.len() < MAX_CSV_BYTES);
-        // the last point is kept when the count is not a multiple of the interval
-        let text = ref_csv(&traj(26)).expect("csv");
+        // rows of every other point, the last one kept when the count is odd
+        let text = cross_check_csv(&traj(26), &REF_SIGNALS, 2).expect("csv");
         assert!(text.lines().last().expect("last").starts_with("0.025,"));
+        assert_eq!(text.lines().count(), 1 + 14);
         assert!(ref_csv(&traj(1)).is_err());
         let mut bad = traj(30);
-        bad.columns[3][20] = f64::NAN;
+        let fz = bad.names.iter().position(|n| n == "Fz").expect("Fz");
+        bad.columns[fz][20] = f64::NAN;
         assert!(ref_csv(&bad).is_err());
     }
 
@@ -418,8 +443,10 @@ mod tests {
             ref_opt(&exp),
             "StartTime, 0\nStopTime, 10\nStepSize, 0.001\nRelTol, 0.0001\n"
         );
-        let r = readme(&exp, "GLIBC_2.14");
+        let r = readme(&exp, "win64", "x86-64 Windows DLL");
         assert!(r.contains("_ref.opt") && r.contains("_in.csv") && r.contains("external"));
+        assert!(r.contains("FMU for win64 (binary: x86-64 Windows DLL)"));
+        assert!(r.contains("computed by the win64 binary") && r.contains("at every step"));
     }
 
     #[test]
@@ -441,11 +468,24 @@ mod tests {
             tolerance: None,
         };
         std::fs::create_dir_all(root.join("stale")).expect("stale");
-        let dir = write_tree(&root, &fmu, &reference, &exp, "GLIBC_2.14").expect("tree");
+        let platforms = [
+            PlatformReference {
+                platform: "linux64",
+                reference: &reference,
+                binary: "GLIBC_2.14",
+            },
+            PlatformReference {
+                platform: "win64",
+                reference: &reference,
+                binary: "DLL",
+            },
+        ];
+        let dir = write_tree(&root, &fmu, &platforms, &exp).expect("tree");
         assert!(dir.ends_with(format!(
             "fmus/2.0/cs/linux64/{TOOL}/{VERSION}/{}",
             md::MODEL_IDENTIFIER
         )));
+        assert!(model_dir(&root, "win64").join("README.md").is_file());
         let mut names: Vec<String> = std::fs::read_dir(&dir)
             .expect("list")
             .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())

@@ -75,9 +75,8 @@ pub struct DocContext<'a> {
     pub plot_svg: &'a str,
     /// (name, value, unit) of summary values of the default run.
     pub summary: &'a [(String, f64, String)],
-    /// Highest GLIBC symbol version the binary needs and the kind of build, e.g.
-    /// `GLIBC_2.14: portable build against the GLIBC_2.17 baseline, ...`.
-    pub max_glibc: &'a str,
+    /// The binaries zipped into the FMU and what they need (the page lists the platforms).
+    pub binaries: &'a crate::fmu_zip::Binaries,
     /// File names (under `documentation/`) of the reference result CSV and its SVG plot.
     pub reference_files: Option<(&'a str, &'a str)>,
     /// The Model Exchange run against the Co-Simulation run (models with Model Exchange).
@@ -156,20 +155,18 @@ pre {{ background: #f6f6f6; border: 1px solid #ddd; padding: .8em; overflow-x: a
 <body>
 <h1>{id}</h1>
 <p>{desc}</p>
-<p>FMI 2.0 {interfaces}, model identifier <code>{id}</code>, GUID <code>{guid}</code>, binary
-<code>binaries/linux64/{id}.so</code> (x86_64 Linux, needs only libc, libm and libgcc_s; highest
-symbol version {glibc}).</p>
+<p>FMI 2.0 {interfaces}, model identifier <code>{id}</code>, GUID <code>{guid}</code>.</p>
 "#,
         id = esc(table.model_identifier),
         desc = esc(table.description),
         guid = esc(model.guid),
-        glibc = esc(ctx.max_glibc),
         interfaces = if table.model_exchange.is_some() {
             "Co-Simulation and Model Exchange"
         } else {
             "Co-Simulation"
         },
     );
+    platforms_section(&mut o, table.model_identifier, ctx.binaries);
     o.push_str(model.about);
     o.push_str("<h2>Default run</h2>\n");
     let _ = writeln!(
@@ -197,11 +194,13 @@ symbol version {glibc}).</p>
         let _ = writeln!(
             o,
             "<h2>Reference result</h2>\n<p>The reference result of the DefaultExperiment for \
-             cross-checks with other tools (FMI cross-check format, ten key signals every 10 ms): \
-             <a href=\"{csv}\"><code>{csv}</code></a>, plotted in \
-             <a href=\"{svg}\"><code>{svg}</code></a>. The packaging step also writes the \
-             cross-check tree <code>fmus/2.0/cs/linux64/...</code> with this FMU, the reference, \
-             its options and an input file.</p>",
+             cross-checks with other tools (FMI cross-check format: y1, y2, Fz and a_w_rms at \
+             every 1 ms communication point): <a href=\"{csv}\"><code>{csv}</code></a>; ten \
+             signals of the same run are plotted in <a href=\"{svg}\"><code>{svg}</code></a>. \
+             The packaging step also writes the cross-check trees \
+             <code>fmus/2.0/cs/linux64/...</code> and <code>fmus/2.0/cs/win64/...</code> with \
+             this FMU, the reference computed by that platform's binary (the same numbers), its \
+             options and an input file.</p>",
             csv = esc(csv),
             svg = esc(svg)
         );
@@ -469,9 +468,50 @@ DefaultExperiment. Set <code>v</code>, <code>s</code>, <code>F_ext</code> and <c
     )
 }
 
+/// The platforms the FMU carries a binary for, what each needs, and the known limits.
+fn platforms_section(o: &mut String, id: &str, b: &crate::fmu_zip::Binaries) {
+    let id = esc(id);
+    o.push_str(
+        "<h2>Platforms</h2>\n<table><tr><th>platform</th><th>binary</th><th>needs</th></tr>\n",
+    );
+    let _ = writeln!(
+        o,
+        "<tr><td>linux64 (x86-64 Linux)</td><td><code>binaries/linux64/{id}.so</code></td>\
+         <td>only libc, libm and libgcc_s; highest symbol version {}</td></tr>",
+        esc(&b.linux64_text)
+    );
+    match &b.win64 {
+        Some((_, text)) => {
+            let _ = writeln!(
+                o,
+                "<tr><td>win64 (x86-64 Windows)</td><td><code>binaries/win64/{id}.dll</code></td>\
+                 <td>{}</td></tr>",
+                esc(text)
+            );
+        }
+        None => o.push_str(
+            "<tr><td>win64</td><td>none in this build</td><td>this FMU was built with \
+             <code>--host-only</code>, or where the Windows toolchain could not be made</td></tr>\n",
+        ),
+    }
+    o.push_str(
+        "</table>\n<p>Both binaries are built from the same sources and compute the same \
+         numbers, bit for bit; an FMU state saved by one restores in the other. No macOS binary: \
+         no macOS SDK can be had where the FMUs are built. No 32-bit binaries.</p>\n",
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn binaries(glibc: &str, win64: bool) -> crate::fmu_zip::Binaries {
+        crate::fmu_zip::Binaries {
+            linux64: Vec::new(),
+            linux64_text: glibc.to_string(),
+            win64: win64.then(|| (Vec::new(), "imports only KERNEL32.dll".to_string())),
+        }
+    }
 
     #[test]
     fn page_lists_every_variable_and_correction() {
@@ -481,7 +521,7 @@ mod tests {
             &DocContext {
                 plot_svg: "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>",
                 summary: &summary,
-                max_glibc: "GLIBC_2.34",
+                binaries: &binaries("GLIBC_2.34", true),
                 reference_files: Some(("M_ref.csv", "M_ref.svg")),
                 model_exchange: None,
             },
@@ -511,6 +551,18 @@ mod tests {
         );
         assert!(html.contains("<svg"));
         assert!(html.contains("href=\"M_ref.csv\"") && html.contains("href=\"M_ref.svg\""));
+        let host_only = index_html(
+            &DocModel::quarter_car(),
+            &DocContext {
+                plot_svg: "",
+                summary: &[],
+                binaries: &binaries("GLIBC_2.34", false),
+                reference_files: None,
+                model_exchange: None,
+            },
+        );
+        assert!(!host_only.contains("binaries/win64/"));
+        assert!(host_only.contains("none in this build"));
     }
 
     /// The page of a component FMU (no plot, no summary), after checking what every
@@ -522,7 +574,7 @@ mod tests {
             &DocContext {
                 plot_svg: "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>",
                 summary: &[],
-                max_glibc: "GLIBC_2.14",
+                binaries: &binaries("GLIBC_2.14", true),
                 reference_files: None,
                 model_exchange: None,
             },
@@ -538,6 +590,8 @@ mod tests {
         assert!(html.contains(&format!("<h1>{id}</h1>")), "{id}");
         assert!(html.contains(model.guid), "{id}");
         assert!(html.contains(&format!("binaries/linux64/{id}.so")), "{id}");
+        assert!(html.contains(&format!("binaries/win64/{id}.dll")), "{id}");
+        assert!(html.contains("imports only KERNEL32.dll"), "{id}");
         assert!(!html.contains("Corrections to the paper"), "{id}");
         html
     }

@@ -34,28 +34,56 @@ pub fn check_entry_name(name: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// The entries of an FMU: `modelDescription.xml` at the root, the binary under
-/// `binaries/linux64/<model_identifier>.so`, `documentation/index.html`.
+/// The binaries of one FMU, each read back and checked before it is zipped, with what the
+/// documentation says of it.
+pub struct Binaries {
+    /// The Linux shared library's bytes.
+    pub linux64: Vec<u8>,
+    /// Its highest GLIBC symbol version and the kind of build (the documentation's text).
+    pub linux64_text: String,
+    /// The Windows DLL's bytes and the documentation's text on it, when it was built.
+    pub win64: Option<(Vec<u8>, String)>,
+}
+
+/// The platform folders of `binaries/` that `b` fills, in archive order.
+pub fn platforms(b: &Binaries) -> Vec<&'static str> {
+    let mut p = vec!["linux64"];
+    if b.win64.is_some() {
+        p.push("win64");
+    }
+    p
+}
+
+/// The entries of an FMU: `modelDescription.xml` at the root, the binaries under
+/// `binaries/linux64/<model_identifier>.so` and `binaries/win64/<model_identifier>.dll`,
+/// `documentation/index.html`.
 pub fn fmu_entries(
     model_identifier: &str,
     model_description_xml: &str,
-    so: Vec<u8>,
+    binaries: &Binaries,
     doc_html: String,
 ) -> Vec<Entry> {
-    vec![
+    let mut entries = vec![
         Entry {
             name: "modelDescription.xml".into(),
             data: model_description_xml.as_bytes().to_vec(),
         },
         Entry {
             name: format!("binaries/linux64/{model_identifier}.so"),
-            data: so,
+            data: binaries.linux64.clone(),
         },
-        Entry {
-            name: "documentation/index.html".into(),
-            data: doc_html.into_bytes(),
-        },
-    ]
+    ];
+    if let Some((dll, _)) = &binaries.win64 {
+        entries.push(Entry {
+            name: format!("binaries/win64/{model_identifier}.dll"),
+            data: dll.clone(),
+        });
+    }
+    entries.push(Entry {
+        name: "documentation/index.html".into(),
+        data: doc_html.into_bytes(),
+    });
+    entries
 }
 
 /// [`write_zip`], then reads the archive's entry names back: they must be `entries`, in order.
@@ -89,7 +117,7 @@ pub fn write_zip(path: &Path, entries: &[Entry]) -> Result<(), String> {
     let base = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
     for e in entries {
-        let mode = if e.name.ends_with(".so") {
+        let mode = if e.name.ends_with(".so") || e.name.ends_with(".dll") {
             0o755
         } else {
             0o644
@@ -131,10 +159,31 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("packaging_zip_test_{}", std::process::id()));
         let path = dir.join("M.fmu");
         let elf = b"\x7fELF\x02\x01\x01 fake shared object".to_vec();
+        let dll = b"MZ fake DLL".to_vec();
+        let mut binaries = Binaries {
+            linux64: elf.clone(),
+            linux64_text: String::new(),
+            win64: None,
+        };
+        assert_eq!(platforms(&binaries), ["linux64"]);
+        let names: Vec<String> = fmu_entries("M", "", &binaries, String::new())
+            .into_iter()
+            .map(|e| e.name)
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "binaries/linux64/M.so",
+                "documentation/index.html"
+            ]
+        );
+        binaries.win64 = Some((dll.clone(), String::new()));
+        assert_eq!(platforms(&binaries), ["linux64", "win64"]);
         let entries = fmu_entries(
             "M",
             "<fmiModelDescription/>",
-            elf.clone(),
+            &binaries,
             "<html></html>".into(),
         );
         write_zip(&path, &entries).expect("write");
@@ -144,14 +193,20 @@ mod tests {
             vec![
                 "modelDescription.xml",
                 "binaries/linux64/M.so",
+                "binaries/win64/M.dll",
                 "documentation/index.html"
             ]
         );
+
         let out = dir.join("x");
         crate::unpack::unzip(&path, &out).expect("unzip");
         assert_eq!(
             std::fs::read(out.join("binaries/linux64/M.so")).expect("so"),
             elf
+        );
+        assert_eq!(
+            std::fs::read(out.join("binaries/win64/M.dll")).expect("dll"),
+            dll
         );
         assert_eq!(
             std::fs::read_to_string(out.join("modelDescription.xml")).expect("md"),

@@ -1,11 +1,13 @@
-//! `packaging`: builds the workspace's FMUs, LunarRoverQuarterCar, RoadProfile and
-//! LunarRoverChassis (`build`, the default), and runs the quarter car through an FMI 2.0
-//! importer exactly as a master would (`run`).
+//! `packaging`: builds the workspace's FMUs, LunarRoverQuarterCar, RoadProfile,
+//! LunarRoverCorner and LunarRoverChassis, each with a linux64 and a win64 binary (`build`, the
+//! default), and runs the quarter car through an FMI 2.0 importer exactly as a master would
+//! (`run`).
 //!
 //! ```text
-//! cargo run -p packaging                      # build target/fmu/{LunarRoverQuarterCar,RoadProfile,LunarRoverChassis}.fmu
+//! cargo run -p packaging                      # build target/fmu/<modelIdentifier>.fmu
 //! cargo run -p packaging -- run [--stop S] [--step H] [--out DIR] [--set name=value]...
 //! cargo run -p packaging -- build --host-glibc # against the host's glibc (not portable)
+//! cargo run -p packaging -- build --host-only  # linux64 alone (no win64 binaries)
 //! ```
 
 // Plots, tables and reference models here are no FMU's numbers: the platform's functions do.
@@ -19,6 +21,7 @@ mod doc;
 mod elf;
 mod fmu_zip;
 mod me_sim;
+mod pe;
 mod portable;
 mod report;
 mod road_fmu;
@@ -27,6 +30,7 @@ mod sim;
 mod svg;
 mod unpack;
 mod vars;
+mod win64;
 
 use lunar_rover::model_description as md;
 use model_description::schema::FmiModelDescription;
@@ -93,23 +97,55 @@ struct RunOptions {
     settings: Vec<vars::Setting>,
     /// Build against the host's glibc instead of the portable baseline.
     host_glibc: bool,
+    /// Build the host's binaries alone (no win64).
+    host_only: bool,
 }
 
-const USAGE: &str = "usage: packaging [build] [--host-glibc]
-       packaging run [--stop SECONDS] [--step SECONDS] [--out DIR] [--set name=value]... [--host-glibc]
-       packaging rover [--stop SECONDS] [--out DIR] [--host-glibc]
+/// How `build` makes the binaries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct BuildOptions {
+    /// The Linux binary's build.
+    kind: portable::BuildKind,
+    /// Whether the Windows binaries are built.
+    win64: win64::Win64Mode,
+}
+
+impl BuildOptions {
+    /// From the `--host-glibc` and `--host-only` flags and the environment.
+    fn from_env(host_glibc: bool, host_only: bool) -> Result<BuildOptions, String> {
+        Ok(BuildOptions {
+            kind: portable::kind_from_env(host_glibc)?,
+            win64: win64::mode_from_env(host_only)?,
+        })
+    }
+}
+
+const USAGE: &str = "usage: packaging [build] [--host-glibc] [--host-only]
+       packaging run [--stop SECONDS] [--step SECONDS] [--out DIR] [--set name=value]... [--host-glibc] [--host-only]
+       packaging rover [--stop SECONDS] [--out DIR] [--host-glibc] [--host-only]
+       packaging reference FMU OUT
 
 build  build the release libraries portable to glibc 2.17 (cargo-zigbuild and zig, installed
-       on first use into <target>/tools/zigbuild), check their dependencies, symbol versions
-       and exports, write <target>/fmu/LunarRoverQuarterCar.fmu (model description, binary,
-       documentation), its cross-check tree, <target>/fmu/RoadProfile.fmu (the road as an
-       FMU of its own) and <target>/fmu/LunarRoverChassis.fmu (the rover's body); --host-glibc
-       (or LUNAR_FMU_HOST_GLIBC=1) builds with plain cargo against the host's glibc instead
-       (quick, not portable)
+       on first use into <target>/tools/zigbuild) and the win64 DLLs (Debian's Rust and
+       mingw-w64 in a Debian root made on first use into <target>/tools/win64), check their
+       dependencies, symbol versions and exports, write <target>/fmu/LunarRoverQuarterCar.fmu
+       (model description, binaries, documentation), its cross-check tree,
+       <target>/fmu/RoadProfile.fmu (the road as an FMU of its own),
+       <target>/fmu/LunarRoverCorner.fmu and <target>/fmu/LunarRoverChassis.fmu (the rover's
+       corner and body) and the rover's SSPs; --host-glibc (or LUNAR_FMU_HOST_GLIBC=1) builds
+       the Linux binary with plain cargo against the host's glibc instead (quick, not
+       portable); --host-only (or LUNAR_FMU_WIN64=off) builds no win64 binaries;
+       LUNAR_FMU_WIN64=require makes a win64 toolchain that cannot be made an error (by
+       default the build says which step failed and packages linux64 alone)
 run    build, unzip the FMU, run it through the FMI 2.0 importer (DefaultExperiment unless
        --stop/--step), write DIR/default_run.csv and DIR/default_run.svg (DIR = <workspace>/out)
        and print the ride summary; --set takes any Real/Integer/Enumeration parameter or input
        (enumerations by item name or value), e.g. --set contact_model=rigid --set k=9000
+reference FMU OUT
+       run the quarter car's DefaultExperiment from the archive FMU with the binary of the
+       platform this program runs on, and write OUT/LunarRoverQuarterCar_ref.csv and _in.csv
+       (the cross-check reference; the build runs the Windows build of this program on the
+       win64 binary under Wine)
 rover  build, then run LunarRover.ssp (the chassis and four corners) through the Jacobi master
        and the monolithic rover of the same vehicle to SECONDS (default 10): print their
        agreement at communication steps of 10 to 1 ms and the speed of both, write
@@ -128,10 +164,12 @@ fn parse_run(mut args: impl Iterator<Item = String>) -> Result<RunOptions, Strin
         out: None,
         settings: Vec::new(),
         host_glibc: false,
+        host_only: false,
     };
     while let Some(a) = args.next() {
         match a.as_str() {
             "--host-glibc" => o.host_glibc = true,
+            "--host-only" => o.host_only = true,
             "--stop" => o.stop = Some(parse_f64("--stop", args.next())?),
             "--step" => o.step = Some(parse_f64("--step", args.next())?),
             "--out" => o.out = Some(PathBuf::from(args.next().ok_or("--out needs a directory")?)),
@@ -147,17 +185,15 @@ fn parse_run(mut args: impl Iterator<Item = String>) -> Result<RunOptions, Strin
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let result = match args.next().as_deref() {
-        None | Some("build") => match (args.next().as_deref(), args.next()) {
-            (None, _) => build_cmd(false),
-            (Some("--host-glibc"), None) => build_cmd(true),
-            (Some(extra), _) => Err(format!(
-                "build takes only --host-glibc, got {extra:?}\n{USAGE}"
-            )),
-        },
+        None | Some("build") => parse_build(args).and_then(build_cmd),
         Some("run") => parse_run(args).and_then(|o| Paths::discover().and_then(|p| run(&p, &o))),
         Some("rover") => {
             parse_run(args).and_then(|o| Paths::discover().and_then(|p| rover(&p, &o)))
         }
+        Some("reference") => match (args.next(), args.next(), args.next()) {
+            (Some(fmu), Some(out), None) => reference_cmd(Path::new(&fmu), Path::new(&out)),
+            _ => Err(format!("reference takes FMU and OUT\n{USAGE}")),
+        },
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
@@ -188,10 +224,26 @@ struct Built {
     chassis_fmu: PathBuf,
 }
 
-/// `build` from the command line: the build kind from `--host-glibc` and the environment.
-fn build_cmd(host_glibc: bool) -> Result<(), String> {
-    let kind = portable::kind_from_env(host_glibc)?;
-    Paths::discover().and_then(|p| build(&p, kind).map(|_| ()))
+/// The flags of `build`: `--host-glibc` and `--host-only`, each at most once.
+fn parse_build(args: impl Iterator<Item = String>) -> Result<BuildOptions, String> {
+    let (mut host_glibc, mut host_only) = (false, false);
+    for a in args {
+        match a.as_str() {
+            "--host-glibc" if !host_glibc => host_glibc = true,
+            "--host-only" if !host_only => host_only = true,
+            other => {
+                return Err(format!(
+                    "build takes only --host-glibc and --host-only, got {other:?}\n{USAGE}"
+                ));
+            }
+        }
+    }
+    BuildOptions::from_env(host_glibc, host_only)
+}
+
+/// `build` from the command line.
+fn build_cmd(opts: BuildOptions) -> Result<(), String> {
+    Paths::discover().and_then(|p| build(&p, opts).map(|_| ()))
 }
 
 /// Parses the ELF image that is going to be zipped; fails on any dependency beyond
@@ -212,13 +264,7 @@ fn check_binary(
             elf::ALLOWED_NEEDED.join(", ")
         ));
     }
-    // export_fmi2! exports every function of both interfaces (a model without Model Exchange
-    // refuses fmi2ModelExchange at fmi2Instantiate).
-    let all: Vec<&str> = fmi2::COMMON_AND_CS_FUNCTIONS
-        .iter()
-        .chain(fmi2::ME_FUNCTIONS.iter())
-        .copied()
-        .collect();
+    let all = pe::fmi2_functions();
     let missing = info.missing_exports(&all);
     if !missing.is_empty() {
         return Err(format!(
@@ -347,11 +393,59 @@ fn me_comparison(cs: &sim::Trajectory, me: &me_sim::MeRun) -> Result<doc::MeComp
     })
 }
 
+/// The library crates of every FMU, the quarter car's first.
+fn library_crates(components: &[component_fmu::Component]) -> Vec<&'static str> {
+    std::iter::once(LIBRARY_CRATE)
+        .chain(components.iter().map(|c| c.library_crate))
+        .collect()
+}
+
+/// Builds the Linux library of `krate` and reads it back, and reads back its win64 DLL of
+/// `win` when there is one: both checked, with their documentation texts. Returns the path of
+/// the Linux library (the documentation run loads it) and the binaries.
+fn binaries(
+    paths: &Paths,
+    kind: portable::BuildKind,
+    win: Option<&win64::Win64Build>,
+    krate: &str,
+) -> Result<(PathBuf, fmu_zip::Binaries), String> {
+    let so = portable::build_library(&paths.workspace, &paths.target, krate, kind)?;
+    let linux64 = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let linux64_text = check_binary(&so, &linux64, kind)?.doc_text();
+    let win64 = match win {
+        Some(w) => {
+            let dll = w.dll(krate)?;
+            let bytes =
+                std::fs::read(dll).map_err(|e| format!("cannot read {}: {e}", dll.display()))?;
+            let text = win64::check_dll(dll, &bytes)?;
+            Some((bytes, text))
+        }
+        None => None,
+    };
+    Ok((
+        so,
+        fmu_zip::Binaries {
+            linux64,
+            linux64_text,
+            win64,
+        },
+    ))
+}
+
 /// `build`: compile, check, document (with a default run through the importer), package.
-fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
-    let so = portable::build_library(&paths.workspace, &paths.target, LIBRARY_CRATE, kind)?;
-    let so_bytes = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
-    let max_glibc = check_binary(&so, &so_bytes, kind)?.doc_text();
+fn build(paths: &Paths, opts: BuildOptions) -> Result<Built, String> {
+    let components = [
+        road_fmu::component(),
+        corner_fmu::component(),
+        chassis_fmu::component(),
+    ];
+    let win = win64::build_dlls(
+        &paths.workspace,
+        &paths.target,
+        &library_crates(&components),
+        opts.win64,
+    )?;
+    let (so, bins) = binaries(paths, opts.kind, win.as_ref(), LIBRARY_CRATE)?;
 
     // Default run for the documentation, through the importer, on the binary just built.
     let lib = fmi2_importer::FmuLibrary::load(&so)?;
@@ -411,19 +505,15 @@ fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
         &doc::DocContext {
             plot_svg: &plot,
             summary: &summary,
-            max_glibc: &max_glibc,
+            binaries: &bins,
             reference_files: Some((&ref_csv_name, &ref_svg_name)),
             model_exchange: Some(&me_figure),
         },
     );
 
     let fmu = paths.fmu();
-    let mut entries = fmu_zip::fmu_entries(
-        md::MODEL_IDENTIFIER,
-        md::MODEL_DESCRIPTION_XML,
-        so_bytes,
-        html,
-    );
+    let mut entries =
+        fmu_zip::fmu_entries(md::MODEL_IDENTIFIER, md::MODEL_DESCRIPTION_XML, &bins, html);
     for (name, text) in [
         (&ref_csv_name, &reference.ref_csv),
         (&ref_svg_name, &reference.plot_svg),
@@ -434,18 +524,69 @@ fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
         });
     }
     fmu_zip::write_zip_checked(&fmu, &entries)?;
-    println!("fmu: {}", fmu.display());
+    println!(
+        "fmu: {} ({})",
+        fmu.display(),
+        fmu_zip::platforms(&bins).join(", ")
+    );
+    let mut platforms = vec![crosscheck::PlatformReference {
+        platform: "linux64",
+        reference: &reference,
+        binary: &bins.linux64_text,
+    }];
+    // The win64 reference is the Windows binary's own run, under Wine; the two platforms compute
+    // the same numbers, so the files must be the same text.
+    let win_reference;
+    if let Some((_, text)) = &bins.win64 {
+        let (ref_csv, in_csv) = win64::reference_under_wine(&paths.workspace, &paths.target, &fmu)?;
+        for (name, linux, windows) in [
+            ("_ref.csv", &reference.ref_csv, &ref_csv),
+            ("_in.csv", &reference.in_csv, &in_csv),
+        ] {
+            if linux != windows {
+                let line = linux
+                    .lines()
+                    .zip(windows.lines())
+                    .position(|(a, b)| a != b)
+                    .map_or_else(
+                        || "their lengths".to_string(),
+                        |i| format!("line {}", i + 1),
+                    );
+                return Err(format!(
+                    "the win64 binary's {name} differs from the linux64 one's at {line}: the platforms must compute the same numbers"
+                ));
+            }
+        }
+        win_reference = crosscheck::Reference {
+            ref_csv,
+            in_csv,
+            ..reference.clone()
+        };
+        platforms.push(crosscheck::PlatformReference {
+            platform: "win64",
+            reference: &win_reference,
+            binary: text,
+        });
+    }
     let tree = crosscheck::write_tree(
         &paths.target.join("fmu").join("cross-check"),
         &fmu,
-        &reference,
+        &platforms,
         &exp,
-        &max_glibc,
     )?;
-    println!("cross-check files: {}", tree.display());
-    let road_fmu = component_fmu::build(paths, kind, &road_fmu::component())?;
-    let corner_fmu = component_fmu::build(paths, kind, &corner_fmu::component())?;
-    let chassis_fmu = component_fmu::build(paths, kind, &chassis_fmu::component())?;
+    println!(
+        "cross-check files: {} (platforms {})",
+        tree.display(),
+        platforms
+            .iter()
+            .map(|p| p.platform)
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let [road, corner, chassis] = &components;
+    let road_fmu = component_fmu::build(paths, opts.kind, win.as_ref(), road)?;
+    let corner_fmu = component_fmu::build(paths, opts.kind, win.as_ref(), corner)?;
+    let chassis_fmu = component_fmu::build(paths, opts.kind, win.as_ref(), chassis)?;
     rover_system::build(paths, &chassis_fmu, &corner_fmu)?;
     Ok(Built {
         fmu,
@@ -453,6 +594,53 @@ fn build(paths: &Paths, kind: portable::BuildKind) -> Result<Built, String> {
         corner_fmu,
         chassis_fmu,
     })
+}
+
+/// The platform folder of `binaries/` whose library this program loads, and its file name.
+fn platform_binary(id: &str) -> (&'static str, String) {
+    if cfg!(windows) {
+        ("win64", format!("{id}.dll"))
+    } else {
+        ("linux64", format!("{id}.so"))
+    }
+}
+
+/// `reference`: the cross-check reference of the quarter car from the archive `fmu`, computed
+/// by the binary of this platform, written to `out`.
+fn reference_cmd(fmu: &Path, out: &Path) -> Result<(), String> {
+    let tmp = TempDir(std::env::temp_dir().join(format!("lunar_rover_ref_{}", std::process::id())));
+    let _ = std::fs::remove_dir_all(&tmp.0);
+    unpack::unzip(fmu, &tmp.0)?;
+    let (platform, file) = platform_binary(md::MODEL_IDENTIFIER);
+    let so = tmp.0.join("binaries").join(platform).join(file);
+    let lib = fmi2_importer::FmuLibrary::load(&so)?;
+    let exp = default_experiment();
+    let run = sim::simulate(
+        &lib,
+        md::GUID,
+        &sim::file_uri(&tmp.0.join("resources")),
+        &exp,
+        &[],
+        &crosscheck::channels()?,
+        &[],
+    )
+    .map_err(|e| format!("reference run of {} failed: {e}", so.display()))?;
+    drop(lib);
+    let reference = crosscheck::Reference::from_run(&run, &exp)?;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    for (suffix, text) in [
+        ("_ref.csv", &reference.ref_csv),
+        ("_in.csv", &reference.in_csv),
+    ] {
+        let p = out.join(format!("{}{suffix}", md::MODEL_IDENTIFIER));
+        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    }
+    println!(
+        "reference of {} on {platform}: {}",
+        fmu.display(),
+        out.display()
+    );
+    Ok(())
 }
 
 /// Removes a directory tree when dropped.
@@ -469,10 +657,13 @@ impl Drop for TempDir {
 fn rover(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     if opts.step.is_some() || !opts.settings.is_empty() {
         return Err(format!(
-            "rover takes --stop, --out and --host-glibc only\n{USAGE}"
+            "rover takes --stop, --out, --host-glibc and --host-only only\n{USAGE}"
         ));
     }
-    let built = build(paths, portable::kind_from_env(opts.host_glibc)?)?;
+    let built = build(
+        paths,
+        BuildOptions::from_env(opts.host_glibc, opts.host_only)?,
+    )?;
     let out = opts
         .out
         .clone()
@@ -487,7 +678,10 @@ fn rover(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
 }
 
 fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
-    let built = build(paths, portable::kind_from_env(opts.host_glibc)?)?;
+    let built = build(
+        paths,
+        BuildOptions::from_env(opts.host_glibc, opts.host_only)?,
+    )?;
     let tmp = TempDir(std::env::temp_dir().join(format!("lunar_rover_fmu_{}", std::process::id())));
     let _ = std::fs::remove_dir_all(&tmp.0);
     unpack::unzip(&built.fmu, &tmp.0)?;
@@ -516,11 +710,8 @@ fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     for (name, vr) in table_names {
         vars::check_declared(&desc, name, vr)?;
     }
-    let so = tmp
-        .0
-        .join("binaries")
-        .join("linux64")
-        .join(format!("{id}.so"));
+    let (platform, file) = platform_binary(id);
+    let so = tmp.0.join("binaries").join(platform).join(file);
     let lib = fmi2_importer::FmuLibrary::load(&so)?;
     println!(
         "loaded {} (fmi2GetVersion {}, types platform {})",
@@ -621,6 +812,7 @@ mod tests {
             "--set",
             "road_class=A",
             "--host-glibc",
+            "--host-only",
         ];
         let o = parse_run(args.iter().map(|s| s.to_string())).expect("parse");
         assert_eq!(o.stop, Some(2.0));
@@ -628,7 +820,7 @@ mod tests {
         assert_eq!(o.out.as_deref(), Some(Path::new("/tmp/x")));
         assert_eq!(o.settings.len(), 2);
         assert_eq!(o.settings[1].value, vars::SetValue::Integer(1));
-        assert!(o.host_glibc);
+        assert!(o.host_glibc && o.host_only);
         assert!(
             !parse_run(std::iter::empty())
                 .expect("no options")

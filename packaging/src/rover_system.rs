@@ -467,8 +467,8 @@ mod tests {
         static FMUS: OnceLock<Vec<Unpacked>> = OnceLock::new();
         FMUS.get_or_init(|| {
             let paths = Paths::discover().expect("paths");
-            let kind = crate::portable::kind_from_env(false).expect("build kind");
-            let built = crate::build(&paths, kind).expect("build");
+            let opts = crate::BuildOptions::from_env(false, false).expect("build options");
+            let built = crate::build(&paths, opts).expect("build");
             let dir = paths.target.join("fmu").join("rover-test");
             vec![
                 unpack_fmu(CHASSIS_IDENTIFIER, &built.chassis_fmu, &dir).expect("chassis"),

@@ -211,32 +211,11 @@ pub fn simulate(
     })
 }
 
-/// `file://` URI of an absolute path, percent-encoding everything but unreserved characters and `/`.
-pub fn file_uri(path: &std::path::Path) -> String {
-    let mut s = String::from("file://");
-    for b in path.as_os_str().as_encoded_bytes() {
-        match *b {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => {
-                s.push(*b as char)
-            }
-            other => s.push_str(&format!("%{other:02X}")),
-        }
-    }
-    s
-}
+pub use fmi2_importer::file_uri;
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn file_uri_encodes() {
-        assert_eq!(
-            file_uri(std::path::Path::new("/tmp/a b/res")),
-            "file:///tmp/a%20b/res"
-        );
-        assert_eq!(file_uri(std::path::Path::new("/x/%y")), "file:///x/%25y");
-    }
 
     #[test]
     fn experiment_validation() {

@@ -1,8 +1,18 @@
 //! End to end: `packaging run` builds the FMU, runs it through the importer and writes the CSV
 //! and SVG; the archive and the outputs are checked here from the outside.
 
+#[path = "../src/pe.rs"]
+#[allow(dead_code)]
+mod pe;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+/// Whether the build must have made the win64 binaries (tests/run_all.sh sets
+/// `LUNAR_FMU_WIN64=require`; a local `--host-only` or toolchain-less build has none).
+fn win64_required() -> bool {
+    std::env::var("LUNAR_FMU_WIN64").as_deref() == Ok("require")
+}
 
 fn target_dir() -> PathBuf {
     match std::env::var_os("CARGO_TARGET_DIR") {
@@ -58,6 +68,10 @@ fn packaging_run_produces_fmu_csv_and_svg() {
         .collect();
     names.sort();
     let so_name = format!("binaries/linux64/{id}.so");
+    let dll_name = format!("binaries/win64/{id}.dll");
+    let has_dll = names.contains(&dll_name);
+    assert!(has_dll || !win64_required(), "no {dll_name}: {names:?}");
+    names.retain(|n| *n != dll_name);
     assert_eq!(
         names,
         vec![
@@ -87,8 +101,23 @@ fn packaging_run_produces_fmu_csv_and_svg() {
     let so = read(&so_name);
     assert_eq!(&so[..4], b"\x7fELF", "binary is not an ELF");
     assert_eq!(so[4], 2, "binary is not ELF64");
+    if has_dll {
+        let dll = read(&dll_name);
+        let info = pe::read_pe_info(&dll).expect("the DLL is a PE image");
+        assert_eq!(info.check_fmu_binary(&pe::fmi2_functions()), Ok(()));
+        assert!(
+            info.imported_dlls
+                .iter()
+                .any(|d| d.eq_ignore_ascii_case("KERNEL32.dll"))
+        );
+    }
     let html = String::from_utf8(read("documentation/index.html")).expect("utf-8 html");
     assert!(html.contains("<svg") && html.contains("Corrections to the paper"));
+    assert_eq!(
+        html.contains(&dll_name),
+        has_dll,
+        "the page lists the binaries it carries"
+    );
     assert!(html.contains("Model Exchange and Co-Simulation"));
     assert_eq!(
         html.matches("<polyline").count(),

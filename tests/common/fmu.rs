@@ -15,6 +15,15 @@ use lunar_rover::model_description::MODEL_IDENTIFIER;
 
 use super::model::Model;
 
+/// Environment variable naming a directory of already packaged FMUs (`<dir>/<id>.fmu`): the
+/// tests then take them from there and build nothing. The Windows build of the tests (run under
+/// Wine by `tests/win64/run.sh`, where no cargo runs) needs it.
+pub const FMU_ARCHIVES_ENV: &str = "LUNAR_TEST_FMU_ARCHIVES";
+
+/// The platform folder of `binaries/` whose library the tests load: the one of the platform the
+/// test binary was built for.
+pub const PLATFORM: &str = if cfg!(windows) { "win64" } else { "linux64" };
+
 /// Environment variable naming an already unpacked FMU directory of the quarter car (set for
 /// child processes, so that they neither rebuild nor re-extract while the parent uses the
 /// files); the other FMUs are then taken from its siblings `<dir>-<modelIdentifier>`.
@@ -59,7 +68,7 @@ pub struct WorkspaceFmu {
     pub fmu: PathBuf,
     /// The directory it was unpacked into.
     pub dir: PathBuf,
-    /// The importer's handle of `binaries/linux64/<id>.so` in `dir`.
+    /// The importer's handle of `binaries/<PLATFORM>/<id>.so` (`.dll`) in `dir`.
     pub library: FmuLibrary,
     /// Its unpacked `modelDescription.xml`, parsed with the schema types.
     pub model: Model,
@@ -68,7 +77,7 @@ pub struct WorkspaceFmu {
 impl WorkspaceFmu {
     /// `file:///...` URI of the unpacked `resources` directory (which may not exist).
     pub fn resource_uri(&self) -> String {
-        format!("file://{}/resources", self.dir.display())
+        fmi2_importer::file_uri(&self.dir.join("resources"))
     }
 
     /// The shared library inside the unpacked `.fmu`.
@@ -116,11 +125,19 @@ pub fn workspace_fmu(id: &str) -> &'static WorkspaceFmu {
 
 /// Builds (unless a parent process did), unpacks, loads and parses FMU `id`.
 fn open(id: &str) -> Result<WorkspaceFmu, String> {
-    let fmu = target_dir().join("fmu").join(format!("{id}.fmu"));
+    let archives = std::env::var_os(FMU_ARCHIVES_ENV).map(PathBuf::from);
+    if archives.is_none() && cfg!(windows) {
+        return Err(format!(
+            "the Windows build of the tests builds no FMU: set {FMU_ARCHIVES_ENV} to the folder of the packaged .fmu files (tests/win64/run.sh does)"
+        ));
+    }
+    let fmu = archives
+        .unwrap_or_else(archive_dir)
+        .join(format!("{id}.fmu"));
     let dir = unpack_dir(id);
     let from_parent = std::env::var_os(FMU_DIR_ENV).is_some();
     if !(from_parent && dir.join("modelDescription.xml").is_file()) {
-        if !from_parent {
+        if !from_parent && std::env::var_os(FMU_ARCHIVES_ENV).is_none() {
             BUILT.get_or_init(build_fmu).clone()?;
         }
         if !fmu.is_file() {
@@ -151,11 +168,14 @@ fn open(id: &str) -> Result<WorkspaceFmu, String> {
     })
 }
 
-/// `binaries/linux64/<id>.so` below `dir`.
+/// `binaries/linux64/<id>.so` (Windows: `binaries/win64/<id>.dll`) below `dir`.
 fn so_in(dir: &Path, id: &str) -> PathBuf {
-    dir.join("binaries")
-        .join("linux64")
-        .join(format!("{id}.so"))
+    let file = if cfg!(windows) {
+        format!("{id}.dll")
+    } else {
+        format!("{id}.so")
+    };
+    dir.join("binaries").join(PLATFORM).join(file)
 }
 
 /// Where FMU `id` is unpacked: `<tmp>/fmu-<test binary>` for the quarter car (or the directory
@@ -183,6 +203,11 @@ fn unpack_dir(id: &str) -> PathBuf {
 /// The quarter car (the crate's own model identifier).
 fn quarter_car() -> &'static WorkspaceFmu {
     workspace_fmu(MODEL_IDENTIFIER)
+}
+
+/// The folder of the packaged `.fmu` files: [`FMU_ARCHIVES_ENV`], else `<target>/fmu`.
+pub fn archive_dir() -> PathBuf {
+    std::env::var_os(FMU_ARCHIVES_ENV).map_or_else(|| target_dir().join("fmu"), PathBuf::from)
 }
 
 /// The cargo target directory (parent of `CARGO_TARGET_TMPDIR`).

@@ -2,7 +2,7 @@
 //! and record named outputs into a [`Trace`].
 
 use super::fmu::workspace_fmu;
-use super::model::{Base, Var, model};
+use super::model::{Base, Model, Var, model};
 use fmi2_importer::{Instance, LogRecord, Status};
 use lunar_rover::model_description::MODEL_IDENTIFIER;
 use model_description::schema::SimpleTypeKind;
@@ -39,7 +39,12 @@ pub fn set(inst: &mut Inst, name: &str, value: Value) -> Status {
 /// The enumeration item value of `item` in the declared type of variable `var`, from the
 /// `<SimpleType>` of the model description.
 pub fn enum_value(var: &str, item: &str) -> i32 {
-    let m = model();
+    enum_value_of(model(), var, item)
+}
+
+/// The value of item `item` of the enumeration type of variable `var` of model `m` (any
+/// workspace FMU's).
+pub fn enum_value_of(m: &Model, var: &str, item: &str) -> i32 {
     let ty = m
         .var(var)
         .enum_type

@@ -9,6 +9,8 @@ validators do not check; test_road_profile.py's validator runs are the RoadProfi
 this loop.)"""
 
 import math
+import os
+import zipfile
 from pathlib import Path
 
 import fmpy
@@ -44,6 +46,22 @@ def described(workspace_fmu, work_dir):
 def test_fmpy_validate_reports_no_problems(workspace_fmu):
     rc, output, problems = helpers.fmpy_validate(workspace_fmu[1])
     assert problems == [] and rc == 0, f"{workspace_fmu[0]}: fmpy validate:\n{output}"
+
+
+def test_fmpy_sees_the_linux64_and_win64_binaries(workspace_fmu):
+    """Both platforms are in the archive where fmpy (and every importer) looks for them; the
+    suite builds with LUNAR_FMU_WIN64=require (tests/run_all.sh)."""
+    model_id, path = workspace_fmu
+    platforms = fmpy.supported_platforms(str(path))
+    assert "linux64" in platforms, f"{model_id}: {platforms}"
+    if os.environ.get("LUNAR_FMU_WIN64") == "require":
+        assert "win64" in platforms, f"{model_id}: {platforms}"
+    with zipfile.ZipFile(path) as z:
+        names = z.namelist()
+        if "win64" in platforms:
+            dll = z.read(f"binaries/win64/{model_id}.dll")
+            assert dll[:2] == b"MZ", f"{model_id}: the win64 binary is no PE image"
+    assert all(not n.startswith("binaries/") or n.split("/")[1] in ("linux64", "win64") for n in names), names
 
 
 def test_fmutool_check_is_clean(workspace_fmu):

@@ -40,8 +40,10 @@ mod library;
 mod logger;
 pub mod master;
 mod status;
+mod uri;
 
 pub use instance::{EventInfo, FmuState, Instance, InstantiateError, StepCompletion};
 pub use library::{Fmi2Functions, FmuLibrary};
 pub use logger::{LogRecord, LogSink, callbacks_with_environment, logger, null_environment_sink};
 pub use status::{Status, StatusKind};
+pub use uri::file_uri;

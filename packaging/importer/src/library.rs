@@ -267,11 +267,17 @@ mod tests {
 
     #[test]
     fn load_reports_every_missing_symbol() {
-        // libm is a shared object that exports no FMI function.
-        let err = FmuLibrary::load(Path::new("libm.so.6"))
-            .err()
-            .unwrap_or_default();
-        assert!(err.starts_with("libm.so.6 does not export: "), "{err}");
+        // The C library is a shared library that exports no FMI function.
+        let libc = if cfg!(windows) {
+            "msvcrt.dll"
+        } else {
+            "libm.so.6"
+        };
+        let err = FmuLibrary::load(Path::new(libc)).err().unwrap_or_default();
+        assert!(
+            err.starts_with(&format!("{libc} does not export: ")),
+            "{err}"
+        );
         for name in fmi2::COMMON_AND_CS_FUNCTIONS {
             assert!(err.contains(name), "{name} not named in {err}");
         }

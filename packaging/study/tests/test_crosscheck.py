@@ -36,10 +36,10 @@ def test_tree_passes_fmpys_vendor_repository_validation(tree, tmp_path):
         assert (d / name).is_file(), name
         assert (d / name).stat().st_size <= (10e6 if name.endswith(".fmu") else 1e6)
     rc, out = validate(root)
-    assert rc == 0 and "0 problems found" in out and "Validated 1 FMUs" in out, out
+    assert rc == 0 and "0 problems found" in out, out
     header = (d / f"{MODEL}_ref.csv").read_text().splitlines()[0]
     names = [h.strip('"') for h in header.split(",")]
-    assert header.startswith('"time",') and 8 <= len(names) - 1 <= 12, header
+    assert names == ["time", "y1", "y2", "Fz", "a_w_rms"], header
     md = read_model_description(str(d / f"{MODEL}.fmu"))
     outputs = {v.name for v in md.modelVariables if v.causality == "output"}
     assert set(names[1:]) <= outputs
@@ -76,8 +76,10 @@ def test_fmpy_reruns_the_reference_from_the_tree(tree):
     assert np.all(np.abs(t[idx] - ref["time"]) < 1e-9)
     for name in ref.dtype.names[1:]:
         assert np.array_equal(res[name][idx], ref[name]), name
+    # sampled at the StepSize of _ref.opt, so a rerun at that step compares sample for sample
+    assert len(ref["time"]) == round((opt["StopTime"] - opt["StartTime"]) / opt["StepSize"]) + 1
     # and the reference is not trivial: the car moves and flies
-    assert np.ptp(ref["y1"]) > 0.05 and 0.2 < ref["airborne_fraction"][-1] < 0.7
+    assert np.ptp(ref["y1"]) > 0.05 and 0.2 < np.mean(ref["Fz"] == 0) < 0.7
 
 
 def test_external_road_driven_by_the_input_file_matches_the_reference(tree):
@@ -91,6 +93,18 @@ def test_external_road_driven_by_the_input_file_matches_the_reference(tree):
     inputs = read_csv(str(d / f"{MODEL}_in.csv"))
     assert np.array_equal(res["q"][1:], inputs["q_ext"][:-1])
     assert not np.array_equal(res["y1"], np.interp(res["time"], ref["time"], ref["y1"]))
+
+
+def test_the_win64_tree_holds_the_windows_binarys_reference(tree):
+    root, d = tree
+    w = next(root.glob(f"fmus/2.0/cs/win64/*/*/{MODEL}"))
+    with zipfile.ZipFile(w / f"{MODEL}.fmu") as z:
+        assert f"binaries/win64/{MODEL}.dll" in z.namelist()
+    # computed by the Windows binary under Wine: the same numbers, so the same text
+    for name in [f"{MODEL}_ref.csv", f"{MODEL}_in.csv", f"{MODEL}_ref.opt"]:
+        assert (w / name).read_bytes() == (d / name).read_bytes(), name
+    readme = (w / "README.md").read_text()
+    assert "FMU for win64" in readme and "computed by the win64 binary" in readme
 
 
 def test_the_fmu_documents_its_reference(tree):
