@@ -72,7 +72,10 @@ pub fn acos(x: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// glibc's functions are the accuracy reference (mingw's are not: its pow is 3 ulps off
+    /// at 10.04^1.37, which is why this module exists).
     #[test]
+    #[cfg_attr(windows, ignore = "mingw's libm is no accuracy reference")]
     fn agree_with_the_platform_to_an_ulp_or_two() {
         let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
         for i in 1..2000 {

@@ -292,6 +292,35 @@ mod tests {
         assert_eq!(last_line(""), "(no output)");
     }
 
+    /// A root that cannot be made (here: a mirror nobody serves, a closed port on loopback; or
+    /// no root) fails at once with a line naming the step, which `build_dlls` reports.
+    #[test]
+    fn a_toolchain_that_cannot_be_made_names_its_step() {
+        let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .expect("workspace");
+        let tools = std::env::temp_dir().join(format!("win64_tools_test_{}", std::process::id()));
+        let out = Command::new("bash")
+            .arg(toolchain_script(workspace))
+            .arg("ensure")
+            .env("LUNAR_WIN64_TOOLS", &tools)
+            .env("LUNAR_WIN64_MIRROR", "http://127.0.0.1:9/debian")
+            .stdin(Stdio::null())
+            .output()
+            .expect("run toolchain.sh");
+        let _ = std::fs::remove_dir_all(&tools);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        let line = last_line(&err);
+        assert!(line.starts_with("win64 toolchain: step '"), "{err}");
+        assert!(
+            line.contains("debootstrap trixie from http://127.0.0.1:9/debian")
+                || line.contains("needs root"),
+            "{err}"
+        );
+        assert!(!tools.join("win64").join("root").exists());
+    }
+
     #[test]
     fn the_toolchain_is_pinned_exactly() {
         let pins = include_str!("../toolchain/win64/pins.txt");

@@ -3,6 +3,8 @@
 //! ([`state`]). The shared library of the FMU (`packaging/fmus/quarter_car`) exports it with
 //! `fmi2::export_fmi2!(lunar_rover::fmi::QuarterCar)`.
 
+#[cfg(test)]
+mod panic_tests;
 mod quarter_car;
 pub mod state;
 

@@ -4,7 +4,8 @@
 #  1. the cross-platform record on Linux (tests/fmu_platforms.rs: DefaultExperiments, 60 s of
 #     each contact model, FMU states saved at mid-run);
 #  2. cross-compiled for x86_64-pc-windows-gnu with Debian's Rust in the win64 root, run under
-#     Wine as the cargo runner: the unit tests of the FMI layer (URIs) and of the importer, the
+#     Wine as the cargo runner: the unit tests of the FMI layer (URIs) and of the importer, a
+#     panic in a model caught at the C boundary, the
 #     misuse catalogue and lifecycle over every FMU, the quarter car's lifecycle and misuse
 #     suites, the golden results, Model Exchange, FMU state integrity, the declared-range walk,
 #     and the cross-platform record (compared with Linux's, Linux states restored on Windows);
@@ -33,6 +34,7 @@ cargo test --release --quiet --test fmu_platforms
 
 step "2. the Windows build of the suites, under Wine"
 bash "$toolchain" cargo test --release --quiet -p fmi2 -p fmi2_importer --lib
+bash "$toolchain" cargo test --release --quiet -p lunar_rover --lib -- fmi::panic_tests
 LUNAR_PLATFORM_REQUIRE_OTHER=1 bash "$toolchain" cargo test --release --quiet \
     --test fmu_platforms --test fmu_misuse_models --test fmu_lifecycle --test fmu_misuse \
     --test fmu_golden --test fmu_model_exchange --test fmu_state_integrity --test fmu_declared_ranges

@@ -30,8 +30,13 @@ mirror() {
     fi
     command -v apt-get >/dev/null || fail "step 'find a Debian mirror': no apt-get on this host; set LUNAR_WIN64_MIRROR"
     local m
-    m="$(apt-get indextargets --format '$(REPO_URI) $(RELEASE)' 2>/dev/null |
-        awk '$2 !~ /-/ { print $1; exit }')"
+    archives() { apt-get indextargets --format '$(REPO_URI) $(RELEASE)' 2>/dev/null | awk '$2 !~ /-/ { print $1; exit }'; }
+    m="$(archives)"
+    if [ -z "$m" ]; then
+        # A fresh machine may have no package lists yet: apt knows its sources only after this.
+        apt-get update -qq >&2 || fail "step 'find a Debian mirror': apt-get update failed; set LUNAR_WIN64_MIRROR"
+        m="$(archives)"
+    fi
     [ -n "$m" ] || fail "step 'find a Debian mirror': apt lists no main Debian archive (apt-get indextargets); set LUNAR_WIN64_MIRROR"
     echo "${m%/}"
 }
