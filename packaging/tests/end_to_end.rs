@@ -250,3 +250,46 @@ fn importer_talks_to_the_real_binary() {
     drop(lib);
     let _ = std::fs::remove_file(&so);
 }
+
+/// The SSPs carry the component FMUs as packaged: with both platforms' binaries.
+#[test]
+fn the_ssps_carry_two_platform_fmus() {
+    let out = run_once("ssp");
+    let _ = std::fs::remove_dir_all(&out);
+    for ssp in ["LunarRover.ssp", "LunarRover_decoupled.ssp"] {
+        let path = target_dir().join("fmu").join(ssp);
+        let mut zip =
+            zip::ZipArchive::new(std::fs::File::open(&path).expect("open ssp")).expect("zip");
+        let fmus: Vec<String> = zip
+            .file_names_raw()
+            .map(|n| String::from_utf8_lossy(n).into_owned())
+            .filter(|n| n.ends_with(".fmu"))
+            .collect();
+        assert_eq!(fmus.len(), 2, "{ssp}: {fmus:?}");
+        for name in fmus {
+            let mut bytes = Vec::new();
+            std::io::Read::read_to_end(&mut zip.by_name(&name).expect("fmu entry"), &mut bytes)
+                .expect("read fmu");
+            let inner = zip::ZipArchive::new(std::io::Cursor::new(bytes)).expect("inner zip");
+            let id = name
+                .trim_start_matches("resources/")
+                .trim_end_matches(".fmu")
+                .to_string();
+            let entries: Vec<String> = inner
+                .file_names_raw()
+                .map(|n| String::from_utf8_lossy(n).into_owned())
+                .collect();
+            assert!(
+                entries.contains(&format!("binaries/linux64/{id}.so")),
+                "{ssp}/{name}: {entries:?}"
+            );
+            let has_dll = entries.contains(&format!("binaries/win64/{id}.dll"));
+            assert!(has_dll || !win64_required(), "{ssp}/{name}: {entries:?}");
+            assert_eq!(
+                has_dll,
+                entries.iter().any(|e| e.starts_with("binaries/win64/")),
+                "{ssp}/{name}: {entries:?}"
+            );
+        }
+    }
+}
