@@ -204,7 +204,10 @@ pub fn reference_under_wine(
         .join(RUST_TARGET)
         .join("release")
         .join("packaging.exe");
-    let out = target.join("win64").join("reference");
+    // One folder per build: concurrent builds (the tests run two) must not share it.
+    let out = target
+        .join("win64")
+        .join(format!("reference-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     run(
         &[
@@ -222,7 +225,9 @@ pub fn reference_under_wine(
         let p = out.join(format!("{id}{suffix}"));
         std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))
     };
-    Ok((read("_ref.csv")?, read("_in.csv")?))
+    let files = read("_ref.csv").and_then(|r| Ok((r, read("_in.csv")?)));
+    let _ = std::fs::remove_dir_all(&out);
+    files
 }
 
 /// Reads the DLL image that is going to be zipped and refuses it unless it meets
