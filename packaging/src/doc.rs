@@ -477,7 +477,7 @@ fn platforms_section(o: &mut String, id: &str, b: &crate::fmu_zip::Binaries) {
     let _ = writeln!(
         o,
         "<tr><td>linux64 (x86-64 Linux)</td><td><code>binaries/linux64/{id}.so</code></td>\
-         <td>only libc, libm and libgcc_s; highest symbol version {}</td></tr>",
+         <td>only glibc's own libraries (libc, libm, libpthread, libdl, the loader); highest symbol version {}</td></tr>",
         esc(&b.linux64_text)
     );
     match &b.win64 {
