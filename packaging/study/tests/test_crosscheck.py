@@ -56,13 +56,13 @@ def test_tree_passes_fmpys_vendor_repository_validation(tree, tmp_path):
     assert rc == 1 and "no_such_output" in out, out
 
 
-def rerun(d, start_values):
+def rerun(d, start_values, extra=()):
     opt = read_ref_opt_file(str(d / f"{MODEL}_ref.opt"))
     ref = read_csv(str(d / f"{MODEL}_ref.csv"))
     inputs = read_csv(str(d / f"{MODEL}_in.csv"))
     res = simulate_fmu(str(d / f"{MODEL}.fmu"), start_time=opt["StartTime"], stop_time=opt["StopTime"],
                        step_size=opt["StepSize"], output_interval=opt["StepSize"], relative_tolerance=opt["RelTol"],
-                       input=inputs, output=list(ref.dtype.names[1:]), start_values=start_values)
+                       input=inputs, output=list(ref.dtype.names[1:]) + list(extra), start_values=start_values)
     return opt, ref, res
 
 
@@ -87,7 +87,7 @@ def test_external_road_driven_by_the_input_file_matches_the_reference(tree):
     md = read_model_description(str(d / f"{MODEL}.fmu"))
     road = next(v for v in md.modelVariables if v.name == "road_method")
     external = next(int(i.value) for i in road.declaredType.items if i.name == "external")
-    opt, ref, res = rerun(d, {"road_method": external})
+    opt, ref, res = rerun(d, {"road_method": external}, extra=["q"])
     assert validate_result(res, ref, opt["StartTime"], opt["StopTime"]) is None
     # it really ran on the input: q follows q_ext one communication step late (held over a step)
     inputs = read_csv(str(d / f"{MODEL}_in.csv"))
