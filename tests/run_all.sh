@@ -8,7 +8,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 command -v cargo >/dev/null || export PATH="$HOME/.cargo/bin:$PATH"
 
-step() { printf '\n=== %s\n' "$*"; }
+step() { printf '\n=== [%d s] %s\n' "$SECONDS" "$*"; }
 
 # Every FMU carries linux64 and win64 binaries here: a win64 toolchain that cannot be made fails
 # the suite (a local build without it says so and packages linux64 alone).
@@ -75,4 +75,4 @@ step "study driver and cross-check package (packaging/study: default sweep on da
 bash packaging/study/test.sh
 
 echo
-echo "all test stages passed"
+echo "all test stages passed in $SECONDS s"
