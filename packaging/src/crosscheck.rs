@@ -214,7 +214,6 @@ pub fn ref_figure(traj: &Trajectory) -> Result<Figure, String> {
 }
 
 /// The reference files derived from one run of the DefaultExperiment.
-#[derive(Clone)]
 pub struct Reference {
     /// `_ref.csv` text.
     pub ref_csv: String,

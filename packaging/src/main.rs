@@ -462,17 +462,8 @@ fn build(paths: &Paths, opts: BuildOptions) -> Result<Built, String> {
     .map_err(|e| format!("default run for the documentation failed: {e}"))?;
     // The reference result of the cross-check package, from the same binary.
     let exp = default_experiment();
-    let ref_run = sim::simulate(
-        &lib,
-        md::GUID,
-        &resources,
-        &exp,
-        &[],
-        &crosscheck::channels()?,
-        &[],
-    )
-    .map_err(|e| format!("reference run of the cross-check package failed: {e}"))?;
-    let reference = crosscheck::Reference::from_run(&ref_run, &exp)?;
+    let reference = reference_run(&lib, &resources)
+        .map_err(|e| format!("reference run of the cross-check package failed: {e}"))?;
     // The same experiment through the Model Exchange interface, against the CS run.
     let me = me_sim::simulate(
         &lib,
@@ -560,7 +551,8 @@ fn build(paths: &Paths, opts: BuildOptions) -> Result<Built, String> {
         win_reference = crosscheck::Reference {
             ref_csv,
             in_csv,
-            ..reference.clone()
+            ref_opt: reference.ref_opt.clone(),
+            plot_svg: reference.plot_svg.clone(),
         };
         platforms.push(crosscheck::PlatformReference {
             platform: "win64",
@@ -605,6 +597,25 @@ fn platform_binary(id: &str) -> (&'static str, String) {
     }
 }
 
+/// The cross-check reference of the quarter car's DefaultExperiment, run on `lib` (the build's
+/// own on the Linux binary, `reference` on this platform's binary).
+fn reference_run(
+    lib: &fmi2_importer::FmuLibrary,
+    resources: &str,
+) -> Result<crosscheck::Reference, String> {
+    let exp = default_experiment();
+    let run = sim::simulate(
+        lib,
+        md::GUID,
+        resources,
+        &exp,
+        &[],
+        &crosscheck::channels()?,
+        &[],
+    )?;
+    crosscheck::Reference::from_run(&run, &exp)
+}
+
 /// `reference`: the cross-check reference of the quarter car from the archive `fmu`, computed
 /// by the binary of this platform, written to `out`.
 fn reference_cmd(fmu: &Path, out: &Path) -> Result<(), String> {
@@ -614,19 +625,9 @@ fn reference_cmd(fmu: &Path, out: &Path) -> Result<(), String> {
     let (platform, file) = platform_binary(md::MODEL_IDENTIFIER);
     let so = tmp.0.join("binaries").join(platform).join(file);
     let lib = fmi2_importer::FmuLibrary::load(&so)?;
-    let exp = default_experiment();
-    let run = sim::simulate(
-        &lib,
-        md::GUID,
-        &sim::file_uri(&tmp.0.join("resources")),
-        &exp,
-        &[],
-        &crosscheck::channels()?,
-        &[],
-    )
-    .map_err(|e| format!("reference run of {} failed: {e}", so.display()))?;
+    let reference = reference_run(&lib, &sim::file_uri(&tmp.0.join("resources")))
+        .map_err(|e| format!("reference run of {} failed: {e}", so.display()))?;
     drop(lib);
-    let reference = crosscheck::Reference::from_run(&run, &exp)?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     for (suffix, text) in [
         ("_ref.csv", &reference.ref_csv),
