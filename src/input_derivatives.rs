@@ -3,6 +3,7 @@
 //! polynomial `u(tc + tau) = u + u'*tau + u''*tau^2/2` instead of the value held.
 
 use crate::error::Number;
+use crate::model_description::quarter_car::RealInput;
 use crate::params::Inputs;
 
 /// Highest derivative order accepted.
@@ -22,19 +23,19 @@ pub struct InputDerivatives {
 }
 
 impl InputDerivatives {
-    /// The derivatives of the input named `name` (as the FMU calls it), if it is one.
-    fn slot(&mut self, name: &str) -> Option<&mut [f64; 2]> {
-        match name {
-            "v" => Some(&mut self.v),
-            "q_ext" => Some(&mut self.q_ext),
-            "F_ext" => Some(&mut self.f_ext),
-            "s" => Some(&mut self.s),
-            _ => None,
+    /// The derivatives of `input` (every Real input of the table has them).
+    fn slot(&mut self, input: RealInput) -> &mut [f64; 2] {
+        match input {
+            RealInput::v => &mut self.v,
+            RealInput::q_ext => &mut self.q_ext,
+            RealInput::F_ext => &mut self.f_ext,
+            RealInput::s => &mut self.s,
         }
     }
 
-    /// Sets the derivative of order `order` (1 or 2) of the input `name` to `value` (finite).
-    pub fn set(&mut self, name: &str, order: i32, value: f64) -> Result<(), String> {
+    /// Sets the derivative of order `order` (1 or 2) of `input` to `value` (finite).
+    pub fn set(&mut self, input: RealInput, order: i32, value: f64) -> Result<(), String> {
+        let name = input.name();
         if !(1..=MAX_ORDER).contains(&order) {
             return Err(format!(
                 "order {order} for '{name}' (allowed: 1 ..= {MAX_ORDER}; order 0 is the value, set with fmi2SetReal)"
@@ -45,18 +46,13 @@ impl InputDerivatives {
                 "derivative of order {order} of '{name}' = {value} is not a finite number"
             ));
         }
-        let slot = self
-            .slot(name)
-            .ok_or_else(|| format!("'{name}' is not a continuous Real input"))?;
-        slot[(order - 1) as usize] = value;
+        self.slot(input)[(order - 1) as usize] = value;
         Ok(())
     }
 
-    /// Forgets the derivatives of the input `name` (a new value was set for it).
-    pub fn clear(&mut self, name: &str) {
-        if let Some(slot) = self.slot(name) {
-            *slot = [0.0; 2];
-        }
+    /// Forgets the derivatives of `input` (a new value was set for it).
+    pub fn clear(&mut self, input: RealInput) {
+        *self.slot(input) = [0.0; 2];
     }
 
     /// True if every derivative is zero (the inputs are held).
@@ -121,23 +117,22 @@ mod tests {
     fn orders_names_and_values_are_checked() {
         let mut d = InputDerivatives::default();
         assert!(d.is_zero());
-        d.set("q_ext", 1, 0.2).expect("order 1");
+        d.set(RealInput::q_ext, 1, 0.2).expect("order 1");
         assert!(d.only_linear_road() && !d.is_zero());
-        d.set("F_ext", 2, -3.0).expect("order 2");
+        d.set(RealInput::F_ext, 2, -3.0).expect("order 2");
         assert!(!d.only_linear_road());
-        assert!(d.set("v", 0, 1.0).unwrap_err().contains("order 0"));
-        assert!(d.set("v", 3, 1.0).unwrap_err().contains("1 ..= 2"));
         assert!(
-            d.set("y1", 1, 1.0)
+            d.set(RealInput::v, 0, 1.0)
                 .unwrap_err()
-                .contains("not a continuous")
+                .contains("order 0 for 'v'")
         );
+        assert!(d.set(RealInput::v, 3, 1.0).unwrap_err().contains("1 ..= 2"));
         assert!(
-            d.set("s", 1, f64::NAN)
+            d.set(RealInput::s, 1, f64::NAN)
                 .unwrap_err()
                 .contains("not a finite")
         );
-        d.clear("F_ext");
+        d.clear(RealInput::F_ext);
         assert!(d.only_linear_road());
         assert_eq!(InputDerivatives::from_all(d.all()), Ok(d));
         assert!(

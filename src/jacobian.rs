@@ -29,6 +29,7 @@ use crate::dynamics::{
     X, Y1, Y2,
 };
 use crate::metrics::WkFilter;
+use crate::model_description::quarter_car::{RealInput, RealOutput};
 
 /// Number of continuous real inputs.
 pub const NU: usize = 4;
@@ -40,8 +41,23 @@ pub const U_Q_EXT: usize = 1;
 pub const U_F_EXT: usize = 2;
 /// Input index of the slip s, dimensionless.
 pub const U_S: usize = 3;
-/// FMI names of the inputs, by input index.
-pub const INPUT_NAMES: [&str; NU] = ["v", "q_ext", "F_ext", "s"];
+/// The input index of each Real input of the table (every Real input has one).
+pub const fn input_index(input: RealInput) -> usize {
+    match input {
+        RealInput::v => U_V,
+        RealInput::q_ext => U_Q_EXT,
+        RealInput::F_ext => U_F_EXT,
+        RealInput::s => U_S,
+    }
+}
+
+/// The Real input of each input index (0..[`NU`]).
+pub const INPUTS: [RealInput; NU] = [
+    RealInput::v,
+    RealInput::q_ext,
+    RealInput::F_ext,
+    RealInput::s,
+];
 
 /// The real outputs with derivatives (every output that depends on a state or an input; the
 /// others, `a_w_running_rms`, `mtvv`, `d_peak`, `z_peak`, change only at accepted steps and
@@ -133,33 +149,73 @@ impl Output {
         self as usize
     }
 
+    /// The table's output this is.
+    pub const fn output(self) -> RealOutput {
+        match self {
+            Output::Y1 => RealOutput::y1,
+            Output::Y2 => RealOutput::y2,
+            Output::V1 => RealOutput::v1,
+            Output::V2 => RealOutput::v2,
+            Output::X => RealOutput::X,
+            Output::A1 => RealOutput::a1,
+            Output::A2 => RealOutput::a2,
+            Output::D => RealOutput::d,
+            Output::Q => RealOutput::q,
+            Output::Z => RealOutput::z,
+            Output::Fz => RealOutput::Fz,
+            Output::Rc => RealOutput::Rc,
+            Output::Dp => RealOutput::DP,
+            Output::T => RealOutput::T,
+            Output::AW => RealOutput::a_w,
+            Output::AwRms => RealOutput::a_w_rms,
+            Output::Vdv => RealOutput::vdv,
+            Output::CrestFactor => RealOutput::crest_factor,
+            Output::ARms => RealOutput::a_rms,
+            Output::Dlc => RealOutput::dlc,
+            Output::DRms => RealOutput::d_rms,
+            Output::AirborneFraction => RealOutput::airborne_fraction,
+            Output::ZRms => RealOutput::z_rms,
+        }
+    }
+
+    /// The row of the table's output `o`; `None` for the outputs that change only at accepted
+    /// steps (peaks, running RMS) and have no partials. Every output of the table is named
+    /// here, so that one added to the table without a decision on its row does not compile.
+    pub const fn of(o: RealOutput) -> Option<Output> {
+        Some(match o {
+            RealOutput::y1 => Output::Y1,
+            RealOutput::y2 => Output::Y2,
+            RealOutput::v1 => Output::V1,
+            RealOutput::v2 => Output::V2,
+            RealOutput::X => Output::X,
+            RealOutput::a1 => Output::A1,
+            RealOutput::a2 => Output::A2,
+            RealOutput::d => Output::D,
+            RealOutput::q => Output::Q,
+            RealOutput::z => Output::Z,
+            RealOutput::Fz => Output::Fz,
+            RealOutput::Rc => Output::Rc,
+            RealOutput::DP => Output::Dp,
+            RealOutput::T => Output::T,
+            RealOutput::a_w => Output::AW,
+            RealOutput::a_w_rms => Output::AwRms,
+            RealOutput::vdv => Output::Vdv,
+            RealOutput::crest_factor => Output::CrestFactor,
+            RealOutput::a_rms => Output::ARms,
+            RealOutput::dlc => Output::Dlc,
+            RealOutput::d_rms => Output::DRms,
+            RealOutput::airborne_fraction => Output::AirborneFraction,
+            RealOutput::z_rms => Output::ZRms,
+            RealOutput::a_w_running_rms
+            | RealOutput::mtvv
+            | RealOutput::d_peak
+            | RealOutput::z_peak => return None,
+        })
+    }
+
     /// The FMI variable name.
-    pub fn name(self) -> &'static str {
-        [
-            "y1",
-            "y2",
-            "v1",
-            "v2",
-            "X",
-            "a1",
-            "a2",
-            "d",
-            "q",
-            "z",
-            "Fz",
-            "Rc",
-            "DP",
-            "T",
-            "a_w",
-            "a_w_rms",
-            "vdv",
-            "crest_factor",
-            "a_rms",
-            "dlc",
-            "d_rms",
-            "airborne_fraction",
-            "z_rms",
-        ][self.index()]
+    pub const fn name(self) -> &'static str {
+        self.output().name()
     }
 
     /// The output called `name` (its FMI name), if it has derivatives.
@@ -333,6 +389,45 @@ pub struct OutputDerivatives {
     pub x: [f64; 2],
     /// dFz/dt, N/s (from the side of the contact switch the model evaluates).
     pub fz: f64,
+}
+
+impl OutputDerivatives {
+    /// The outputs whose first derivative is provided, for messages.
+    pub const PROVIDED: &'static str = "y1, y2, v1, v2, X and Fz";
+
+    /// The first time derivative of the table's output `o`, if it is provided. Every output of
+    /// the table is named here, so that one added to the table needs a decision on it.
+    pub const fn first_derivative(&self, o: RealOutput) -> Option<f64> {
+        match o {
+            RealOutput::y1 => Some(self.y1[0]),
+            RealOutput::y2 => Some(self.y2[0]),
+            RealOutput::v1 => Some(self.v1[0]),
+            RealOutput::v2 => Some(self.v2[0]),
+            RealOutput::X => Some(self.x[0]),
+            RealOutput::Fz => Some(self.fz),
+            RealOutput::a1
+            | RealOutput::a2
+            | RealOutput::d
+            | RealOutput::q
+            | RealOutput::z
+            | RealOutput::Rc
+            | RealOutput::DP
+            | RealOutput::T
+            | RealOutput::a_w
+            | RealOutput::a_w_rms
+            | RealOutput::a_w_running_rms
+            | RealOutput::mtvv
+            | RealOutput::vdv
+            | RealOutput::crest_factor
+            | RealOutput::a_rms
+            | RealOutput::dlc
+            | RealOutput::d_rms
+            | RealOutput::d_peak
+            | RealOutput::airborne_fraction
+            | RealOutput::z_rms
+            | RealOutput::z_peak => None,
+        }
+    }
 }
 
 /// The partials at time `t` s, state `x` and the environment `env` of the right-hand side (the

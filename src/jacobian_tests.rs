@@ -6,6 +6,7 @@
 use super::*;
 use crate::contact::Contact;
 use crate::dynamics::{Coefficients, DERIVATIVE_NAMES, Environment};
+use crate::model_description::quarter_car::{RealInput, RealOutput};
 use crate::params::{ContactModel, Inputs, Params, RoadMethod};
 use crate::terrain::{Terrain, TimeGrid};
 use crate::terramechanics::LoadLaw;
@@ -345,7 +346,7 @@ fn known_name(j: usize) -> String {
     if j < NS {
         state_fmi_name(j)
     } else {
-        INPUT_NAMES[j - NS].to_string()
+        INPUTS[j - NS].name().to_string()
     }
 }
 
@@ -647,7 +648,19 @@ fn directional_derivative_helper() {
     );
     for o in Output::ALL {
         assert_eq!(Output::from_name(o.name()), Some(o));
+        assert_eq!(Output::of(o.output()), Some(o));
     }
+    // Every Real output of the table has a row but those that change only at accepted steps.
+    let without: Vec<&str> = RealOutput::ALL
+        .into_iter()
+        .filter(|o| Output::of(*o).is_none())
+        .map(RealOutput::name)
+        .collect();
+    assert_eq!(without, ["a_w_running_rms", "mtvv", "d_peak", "z_peak"]);
+    for (k, input) in INPUTS.into_iter().enumerate() {
+        assert_eq!(input_index(input), k);
+    }
+    assert_eq!(INPUTS.len(), RealInput::ALL.len());
     // The hysteretic soil: an explicit "not provided".
     let params = Params {
         contact_model: ContactModel::SoilHysteretic,

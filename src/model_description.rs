@@ -8,47 +8,9 @@
 //! [`rover_chassis`] is `LunarRoverChassis`, the rover's body.
 //! [`enums`] holds the enumeration types of every table.
 
-/// `LunarRoverQuarterCar`: the generated bindings of its table.
-pub mod quarter_car {
-    use super::enums::*;
-
-    include!(concat!(env!("OUT_DIR"), "/quarter_car.rs"));
-
-    /// The table the bindings were generated from.
-    pub const TABLE: model_description::table::ModelTable =
-        model_description::models::quarter_car::TABLE;
-}
-
-/// `RoadProfile`: the generated bindings of its table.
-pub mod road_profile {
-    use super::enums::*;
-
-    include!(concat!(env!("OUT_DIR"), "/road_profile.rs"));
-
-    /// The table the bindings were generated from.
-    pub const TABLE: model_description::table::ModelTable =
-        model_description::models::road_profile::TABLE;
-}
-
-/// `LunarRoverCorner`: the generated bindings of its table.
-pub mod rover_corner {
-    use super::enums::*;
-
-    include!(concat!(env!("OUT_DIR"), "/rover_corner.rs"));
-
-    /// The table the bindings were generated from.
-    pub const TABLE: model_description::table::ModelTable =
-        model_description::models::rover_corner::TABLE;
-}
-
-/// `LunarRoverChassis`: the generated bindings of its table.
-pub mod rover_chassis {
-    include!(concat!(env!("OUT_DIR"), "/rover_chassis.rs"));
-
-    /// The table the bindings were generated from.
-    pub const TABLE: model_description::table::ModelTable =
-        model_description::models::rover_chassis::TABLE;
-}
+// One module per registered FMU (`quarter_car`, `road_profile`, `rover_corner`,
+// `rover_chassis`) and the `for_each_fmu!` macro, generated from the registry.
+include!(concat!(env!("OUT_DIR"), "/bindings.rs"));
 
 /// The enumeration types of the tables, generated once each.
 pub mod enums {

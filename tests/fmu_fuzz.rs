@@ -37,7 +37,10 @@ use fmi2::export::envelope::fnv1a64;
 use fmi2::export::state_machine::ModelState;
 use fmi2::fmi2FMUstate;
 use fmi2_importer::{FmuState, LogRecord, Status, StatusKind};
-use lunar_rover::fmi::STATE_MAGIC as SERIAL_MAGIC;
+use lunar_rover::model_description::quarter_car::TABLE;
+
+/// Magic bytes that open a serialised FMU state of the quarter car.
+const SERIAL_MAGIC: &[u8; 8] = TABLE.state_magic;
 use proptest::prelude::*;
 use proptest::test_runner::{RngSeed, TestCaseError};
 

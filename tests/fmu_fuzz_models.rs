@@ -1,4 +1,4 @@
-//! Fuzzing of every FMU of the workspace (`workspace_fmus!`), driven by its model description
+//! Fuzzing of every FMU of the workspace (the registry, `lunar_rover::for_each_fmu!`), driven by its model description
 //! alone: random call sequences (set any Real or Integer variable to any value, including
 //! values outside the declared ranges, NaN and infinities; step by any step size; read every
 //! variable; get, set, serialise, deserialise and corrupt FMU states; reset) never crash the
@@ -307,4 +307,4 @@ macro_rules! fuzz_suites {
     )*};
 }
 
-workspace_fmus!(fuzz_suites);
+lunar_rover::for_each_fmu!(fuzz_suites);

@@ -1,5 +1,5 @@
 //! The model-independent misuse catalogue, run over every FMU of the workspace
-//! (`common::fmu::WORKSPACE_FMUS`, the `workspace_fmus!` list): each FMU is a test module with
+//! (`common::fmu::WORKSPACE_FMUS`, the registry's list): each FMU is a test module with
 //! one `#[test]` per category (`road_profile::state_machine`, ...), so that a failure names
 //! the FMU. Every case is derived from the FMU's own `modelDescription.xml` (variables, types,
 //! causality, variability, declared ranges, start values, enumeration items, log categories,
@@ -345,14 +345,14 @@ macro_rules! fmu_suites {
     )*};
 }
 
-workspace_fmus!(fmu_suites);
+lunar_rover::for_each_fmu!(fmu_suites);
 
 #[test]
 fn catalogue_size() {
     let mut listing = String::new();
     let mut table = String::new();
     let mut total = 0;
-    for id in WORKSPACE_FMUS {
+    for id in WORKSPACE_FMUS.iter() {
         let fmu = workspace_fmu(id);
         let mut per_fmu = 0;
         for (name, _) in CATEGORIES {
@@ -400,7 +400,7 @@ fn catalogue_size() {
 #[test]
 fn workspace_fmus_are_the_packaged_ones() {
     // A new FMU that packaging builds but the list lacks would escape every generic suite.
-    for id in WORKSPACE_FMUS {
+    for id in WORKSPACE_FMUS.iter() {
         workspace_fmu(id);
     }
     let dir = common::fmu::archive_dir();
@@ -418,7 +418,7 @@ fn workspace_fmus_are_the_packaged_ones() {
     assert_eq!(
         packaged,
         listed,
-        "the FMUs in {} are not WORKSPACE_FMUS (tests/common/fmu.rs, workspace_fmus!)",
+        "the FMUs in {} are not WORKSPACE_FMUS (the registry, model_description::models::REGISTRY)",
         dir.display()
     );
 }

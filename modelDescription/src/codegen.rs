@@ -563,9 +563,214 @@ pub fn model_module(t: &ModelTable, n: &Numbering, guid: &str, xml_path: &str) -
     )
     .unwrap();
     write_continuous_states(&mut s, t, n);
+    write_model_info(&mut s, t);
+    write_real_ids(&mut s, t, n, Causality::Input, "RealInput", "Real inputs");
+    write_real_ids(
+        &mut s,
+        t,
+        n,
+        Causality::Output,
+        "RealOutput",
+        "Real outputs",
+    );
     for g in Group::ALL {
         write_struct(&mut s, t, g);
     }
+    s
+}
+
+/// Writes `name`, the enum of the table's Real variables of `causality`: one variant per
+/// variable, named as the FMI variable, with `ALL`, `name`, `index` (table index), `vr` and
+/// `from_index`. Code that treats each of them (the Jacobian's rows, the input derivatives)
+/// matches on it, so that a variable added to the table and not to that code is a compile error.
+fn write_real_ids(
+    s: &mut String,
+    t: &ModelTable,
+    n: &Numbering,
+    causality: Causality,
+    name: &str,
+    what: &str,
+) {
+    let vars: Vec<(usize, &Variable)> = t
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == causality && v.base.kind() == BaseKind::Real)
+        .collect();
+    writeln!(
+        s,
+        "/// The {what} of `{}`, one variant per variable, named as the FMI variable.\n\
+         #[allow(non_camel_case_types)]\n\
+         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]\n\
+         pub enum {name} {{",
+        t.model_identifier
+    )
+    .unwrap();
+    for (_, v) in &vars {
+        let unit = v.unit.map(|u| format!(", {u}")).unwrap_or_default();
+        writeln!(s, "    /// `{}`: {}{unit}.", v.name, v.description).unwrap();
+        writeln!(s, "    {},", v.rust_ident()).unwrap();
+    }
+    writeln!(s, "}}\n").unwrap();
+    let arms = |f: &dyn Fn(usize, &Variable) -> String| -> String {
+        if vars.is_empty() {
+            return "        match self {}".to_string();
+        }
+        let mut a = String::from("        match self {\n");
+        for (i, v) in &vars {
+            writeln!(a, "            {name}::{} => {},", v.rust_ident(), f(*i, v)).unwrap();
+        }
+        a.push_str("        }");
+        a
+    };
+    let all: Vec<String> = vars
+        .iter()
+        .map(|(_, v)| format!("{name}::{}", v.rust_ident()))
+        .collect();
+    let from_index = if vars.is_empty() {
+        "        let _ = index;\n        None".to_string()
+    } else {
+        let mut a = String::from("        match index {\n");
+        for (i, v) in &vars {
+            writeln!(a, "            {i} => Some({name}::{}),", v.rust_ident()).unwrap();
+        }
+        a.push_str("            _ => None,\n        }");
+        a
+    };
+    writeln!(
+        s,
+        "impl {name} {{\n    \
+         /// Every one, in table order.\n    \
+         pub const ALL: [{name}; {}] = [{}];\n\n    \
+         /// Its FMI name.\n    \
+         pub const fn name(self) -> &'static str {{\n{}\n    }}\n\n    \
+         /// Its table index (0-based, into `TABLE.variables`).\n    \
+         pub const fn index(self) -> usize {{\n{}\n    }}\n\n    \
+         /// Its value reference.\n    \
+         pub const fn vr(self) -> u32 {{\n{}\n    }}\n\n    \
+         /// The one at table `index`, if that variable is one.\n    \
+         pub const fn from_index(index: usize) -> Option<{name}> {{\n{from_index}\n    }}\n}}\n",
+        all.len(),
+        all.join(", "),
+        arms(&|_, v| format!("{:?}", v.name)),
+        arms(&|i, _| i.to_string()),
+        arms(&|i, _| n.vrs[i].to_string()),
+    )
+    .unwrap();
+}
+
+/// Writes `MODEL_INFO`, the static description of the model for the generic FMI 2.0 layer
+/// (crate `fmi2`), from the table and its numbering.
+fn write_model_info(s: &mut String, t: &ModelTable) {
+    let model_exchange = if t.model_exchange.is_some() {
+        "Some(fmi2::export::ModelExchangeSizes {\n        states: NUMBER_OF_CONTINUOUS_STATES,\n        \
+         event_indicators: NUMBER_OF_EVENT_INDICATORS,\n    })"
+    } else {
+        "None"
+    };
+    writeln!(
+        s,
+        "/// The static description of `{}` for the generic FMI 2.0 layer: its identifier, GUID, \
+         variables and their value references, log categories, state magic and Model Exchange \
+         sizes.\n\
+         pub static MODEL_INFO: fmi2::export::ModelInfo = fmi2::export::ModelInfo {{\n    \
+         identifier: TABLE.model_identifier,\n    guid: GUID,\n    variables: TABLE.variables,\n    \
+         vrs: &VARIABLE_VRS,\n    real_index: &REAL_INDEX,\n    integer_index: &INTEGER_INDEX,\n    \
+         boolean_index: &BOOLEAN_INDEX,\n    log_categories: TABLE.log_categories,\n    \
+         state_magic: TABLE.state_magic,\n    model_exchange: {model_exchange},\n}};\n",
+        t.model_identifier
+    )
+    .unwrap();
+}
+
+/// The module tree of the bindings of every registered FMU, for the including crate's
+/// `model_description` module: one `pub mod <module>` per FMU that includes `<module>.rs` from
+/// `OUT_DIR` beside its `TABLE` (`model_description::models::<module>::TABLE`), the enumerations'
+/// `use`, a compile-time check that the adapter `crate::fmu::<module>::<ModelIdentifier>`
+/// exists and implements `fmi2::export::Model`, the enum `RegisteredFmu` of the
+/// FMUs, and `for_each_fmu!`, the macro that hands the
+/// list of (module, model identifier) pairs to a macro of the caller's (the tests make one test
+/// module per FMU with it).
+pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
+    let mut s = String::from(
+        "// Generated by build.rs from the FMU registry (model_description). Do not edit.\n\n",
+    );
+    for f in registry {
+        let (m, id) = (f.module, f.table.model_identifier);
+        writeln!(
+            s,
+            "/// `{id}`: the generated bindings of its table.\n\
+             pub mod {m} {{\n    \
+             #[allow(unused_imports)]\n    use super::enums::*;\n\n    \
+             include!(concat!(env!(\"OUT_DIR\"), \"/{m}.rs\"));\n\n    \
+             /// The table the bindings were generated from.\n    \
+             pub const TABLE: model_description::table::ModelTable =\n        \
+             model_description::models::{m}::TABLE;\n}}\n\n\
+             // The registered adapter of `{id}` exists and is a model of the FMI layer.\n\
+             const _: &fmi2::export::ModelInfo =\n    \
+             <crate::fmu::{m}::{id} as fmi2::export::Model>::INFO;\n"
+        )
+        .unwrap();
+    }
+    let variants: Vec<&str> = registry.iter().map(|f| f.table.model_identifier).collect();
+    writeln!(
+        s,
+        "/// The registered FMUs, one variant per FMU named by its model identifier, in registry \
+         order: a `match` over it is where the code that differs per FMU must name every FMU.\n\
+         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]\n\
+         pub enum RegisteredFmu {{\n{}\n}}\n\n\
+         impl RegisteredFmu {{\n    \
+         /// Every registered FMU, in registry order.\n    \
+         pub const ALL: [RegisteredFmu; {}] = [{}];\n\n    \
+         /// Its entry of the registry.\n    \
+         pub fn entry(self) -> &'static model_description::models::Fmu {{\n        \
+         &model_description::models::REGISTRY[self as usize]\n    }}\n\n    \
+         /// Its model identifier.\n    \
+         pub fn identifier(self) -> &'static str {{\n        \
+         self.entry().table.model_identifier\n    }}\n}}\n",
+        variants
+            .iter()
+            .map(|v| format!("    /// `{v}`.\n    {v},"))
+            .collect::<Vec<_>>()
+            .join("\n"),
+        variants.len(),
+        variants
+            .iter()
+            .map(|v| format!("RegisteredFmu::{v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+    .unwrap();
+    let checks: Vec<String> = registry
+        .iter()
+        .map(|f| {
+            format!(
+                "    assert!(std::ptr::eq(\n        <crate::fmu::{m}::{id} as fmi2::export::Model>::INFO,\n        &{m}::MODEL_INFO\n    ));",
+                m = f.module,
+                id = f.table.model_identifier
+            )
+        })
+        .collect();
+    writeln!(
+        s,
+        "/// Each adapter describes itself to the FMI layer with the `MODEL_INFO` of its table.\n\
+         #[cfg(test)]\n#[test]\nfn every_adapter_uses_the_model_info_generated_from_its_table() {{\n{}\n}}\n",
+        checks.join("\n")
+    )
+    .unwrap();
+    let pairs: Vec<String> = registry
+        .iter()
+        .map(|f| format!("            {}: {:?},", f.module, f.table.model_identifier))
+        .collect();
+    writeln!(
+        s,
+        "/// Calls `$callback! {{ module: \"ModelIdentifier\", ... }}` with every registered FMU, \
+         the quarter car first.\n\
+         #[macro_export]\n\
+         macro_rules! for_each_fmu {{\n    ($callback:ident) => {{\n        $callback! {{\n{}\n        }}\n    }};\n}}",
+        pairs.join("\n")
+    )
+    .unwrap();
     s
 }
 

@@ -646,6 +646,9 @@ pub struct ModelTable {
     pub enum_types: &'static [&'static EnumType],
     /// `<ModelVariables>`, in order: the 1-based position is the `ModelStructure` index.
     pub variables: &'static [Variable],
+    /// The magic bytes that open a serialised FMU state of the model (distinct per model, so
+    /// that one model's state is refused by another).
+    pub state_magic: &'static [u8; 8],
     /// The `<CoSimulation>` capabilities.
     pub co_simulation: CoSimulationCapabilities,
     /// The `<ModelExchange>` capabilities and event indicators; `None`: Co-Simulation only

@@ -17,7 +17,6 @@ pub fn component() -> Component {
         table: &md::TABLE,
         guid: md::GUID,
         xml: md::MODEL_DESCRIPTION_XML,
-        library_crate: "lunar_rover_rover_chassis",
         doc: doc::DocModel::rover_chassis(),
         settings: vec![Setting {
             name: "F_FL".to_string(),

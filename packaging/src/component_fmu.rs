@@ -6,9 +6,9 @@
 
 use crate::sim::{self, Channel};
 use crate::vars::Setting;
-use crate::{Paths, doc, fmu_zip, portable, report, svg, win64};
+use crate::{Paths, doc, fmu_zip, report, svg};
 use model_description::table::ModelTable;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// A panel of the documentation figure: its y-axis label and its lines (channel, legend,
 /// scale from the channel's unit to the label's).
@@ -22,8 +22,6 @@ pub struct Component {
     pub guid: &'static str,
     /// Its generated `modelDescription.xml`.
     pub xml: &'static str,
-    /// The crate of its shared library (under packaging/fmus).
-    pub library_crate: &'static str,
     /// Its documentation page's texts.
     pub doc: doc::DocModel<'static>,
     /// What the documentation run sets (parameters and inputs).
@@ -36,11 +34,6 @@ pub struct Component {
     pub summary: &'static [(&'static str, u32, &'static str)],
     /// What the documentation run is, for the figure's title.
     pub run_title: &'static str,
-}
-
-/// Where `build` writes the FMU of model `identifier`.
-pub fn fmu_path(paths: &Paths, identifier: &str) -> PathBuf {
-    paths.target.join("fmu").join(format!("{identifier}.fmu"))
 }
 
 /// The DefaultExperiment of `table`.
@@ -108,18 +101,17 @@ impl Component {
     }
 }
 
-/// Builds, checks, documents and zips the FMU of `c` (with its DLL of `win`, when there is
-/// one); returns its path.
-pub fn build(
+/// Checks, documents and zips the FMU of `c` from its checked library `so` (loaded for the
+/// documentation run) and `bins`; returns the archive.
+pub fn package(
     paths: &Paths,
-    kind: portable::BuildKind,
-    win: Option<&win64::Win64Build>,
+    so: &Path,
+    bins: &fmu_zip::Binaries,
     c: &Component,
 ) -> Result<PathBuf, String> {
     let id = c.table.model_identifier;
     c.check()?;
-    let (so, bins) = crate::binaries(paths, kind, win, c.library_crate)?;
-    let lib = fmi2_importer::FmuLibrary::load(&so)?;
+    let lib = fmi2_importer::FmuLibrary::load(so)?;
     let resources = sim::file_uri(&paths.target.join("fmu").join("resources"));
     let channels: Vec<Channel> = c
         .recorded
@@ -155,18 +147,18 @@ pub fn build(
         &doc::DocContext {
             plot_svg: &plot,
             summary: &summary,
-            binaries: &bins,
+            binaries: bins,
             reference_files: None,
             model_exchange: None,
         },
     );
-    let fmu = fmu_path(paths, id);
-    let entries = fmu_zip::fmu_entries(id, c.xml, &bins, html);
+    let fmu = paths.fmu_of(id);
+    let entries = fmu_zip::fmu_entries(id, c.xml, bins, html);
     fmu_zip::write_zip_checked(&fmu, &entries)?;
     println!(
         "fmu: {} ({})",
         fmu.display(),
-        fmu_zip::platforms(&bins).join(", ")
+        fmu_zip::platforms(bins).join(", ")
     );
     Ok(fmu)
 }

@@ -13,7 +13,6 @@ pub fn component() -> Component {
         table: &md::TABLE,
         guid: md::GUID,
         xml: md::MODEL_DESCRIPTION_XML,
-        library_crate: "lunar_rover_rover_corner",
         doc: doc::DocModel::rover_corner(),
         settings: Vec::new(),
         recorded: &[

@@ -12,7 +12,6 @@ pub fn component() -> Component {
         table: &md::TABLE,
         guid: md::GUID,
         xml: md::MODEL_DESCRIPTION_XML,
-        library_crate: "lunar_rover_road_profile",
         doc: doc::DocModel::road_profile(),
         settings: Vec::new(),
         recorded: &[

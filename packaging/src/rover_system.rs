@@ -467,12 +467,22 @@ mod tests {
         static FMUS: OnceLock<Vec<Unpacked>> = OnceLock::new();
         FMUS.get_or_init(|| {
             let paths = Paths::discover().expect("paths");
-            let opts = crate::BuildOptions::from_env(false, false).expect("build options");
-            let built = crate::build(&paths, opts).expect("build");
+            let opts = crate::cli::BuildOptions::from_env(false, false).expect("build options");
+            let built = crate::build_fmus::build(&paths, opts).expect("build");
             let dir = paths.target.join("fmu").join("rover-test");
             vec![
-                unpack_fmu(CHASSIS_IDENTIFIER, &built.chassis_fmu, &dir).expect("chassis"),
-                unpack_fmu(CORNER_IDENTIFIER, &built.corner_fmu, &dir).expect("corner"),
+                unpack_fmu(
+                    CHASSIS_IDENTIFIER,
+                    built.fmu(lunar_rover::model_description::RegisteredFmu::LunarRoverChassis),
+                    &dir,
+                )
+                .expect("chassis"),
+                unpack_fmu(
+                    CORNER_IDENTIFIER,
+                    built.fmu(lunar_rover::model_description::RegisteredFmu::LunarRoverCorner),
+                    &dir,
+                )
+                .expect("corner"),
             ]
         })
     }

@@ -75,7 +75,7 @@ fn run(p: &Params, v: f64, duration: f64, record: bool) -> Result<Run, String> {
 fn run_fmi(cm: ContactModel, duration: f64, read: bool) -> Result<f64, String> {
     use fmi2::export::functions::*;
     use fmi2::types::*;
-    use lunar_rover::fmi::QuarterCar as M;
+    use lunar_rover::fmu::quarter_car::LunarRoverQuarterCar as M;
     use lunar_rover::model_description::{self as md, BaseKind, Causality};
     let callbacks = fmi2CallbackFunctions {
         logger: None,

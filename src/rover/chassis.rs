@@ -1,7 +1,7 @@
 //! The chassis FMU's physics (`LunarRoverChassis`, issue 13 item 2): the rover's body of
 //! [`super::body`] as a rigid body in heave, pitch and roll under the four suspension forces of
 //! its corners, with the crew's ISO 2631-1 ride at both seats, integrated over a communication
-//! step without any FMI. The FMI side is [`fmi::ChassisModel`]; the saved run is [`saved`].
+//! step without any FMI. The FMI side is [`crate::fmu::rover_chassis::LunarRoverChassis`]; the saved run is [`saved`].
 //!
 //! **Numbers.** The defaults are the Apollo LRV-class body of [`super::body`]: a loaded mass of
 //! 650-700 kg (Apollo LRV data, NASA / NASM: 210 kg empty, two crew, tools and samples) less
@@ -47,7 +47,6 @@
 //! or outputs would not be finite is refused with the first offending quantity and leaves the
 //! run as it was.
 
-pub mod fmi;
 pub mod saved;
 #[cfg(test)]
 mod tests;

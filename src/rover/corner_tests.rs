@@ -1,9 +1,9 @@
 //! Tests of a corner on its own (`corner_run`) and of its FMI model (`corner_model`).
 
 use super::corner::{Corner, RIGHT_SEED_OFFSET, Track};
-use super::corner_model::CornerModel;
 use super::corner_run::{CornerInputs, CornerRun};
 use crate::codec::{ByteReader, ByteWriter};
+use crate::fmu::rover_corner::LunarRoverCorner;
 use crate::model_description::rover_corner::{NAME_INDEX, Params as CornerParams};
 use crate::params::{ContactModel, Params};
 use crate::simulation::Simulation;
@@ -173,7 +173,7 @@ fn an_h_max_too_long_for_rk4_is_refused_by_name() {
 
 #[test]
 fn the_model_refuses_what_a_corner_cannot_be() {
-    let mut m = CornerModel::new();
+    let mut m = LunarRoverCorner::new();
     let e = m.set_integer(index("track"), 2).unwrap_err();
     assert!(
         e.contains("track = 2") && e.contains("0 (left) or 1 (right)"),
@@ -198,7 +198,7 @@ fn a_saved_corner_continues_bit_for_bit_and_a_forged_one_is_refused() {
         start: 0.0,
         stop: None,
     };
-    let mut a = CornerModel::new();
+    let mut a = LunarRoverCorner::new();
     a.set_real(index("z_a"), 0.002).unwrap();
     a.initialize(0.0, Interface::CoSimulation).unwrap();
     for k in 0..37 {
@@ -206,7 +206,7 @@ fn a_saved_corner_continues_bit_for_bit_and_a_forged_one_is_refused() {
     }
     let mut w = ByteWriter::new();
     a.save(&mut w);
-    let mut b = CornerModel::load(&mut ByteReader::new(&w.buf), exp, true).expect("loads");
+    let mut b = LunarRoverCorner::load(&mut ByteReader::new(&w.buf), exp, true).expect("loads");
     let outputs: Vec<usize> = ["F", "y2", "Fz", "dlc", "d_peak", "X"]
         .iter()
         .map(|n| index(n))
@@ -227,11 +227,11 @@ fn a_saved_corner_continues_bit_for_bit_and_a_forged_one_is_refused() {
     let n = forged.len();
     let at = n - 8 * (2 + 8) + 16;
     forged[at..at + 8].copy_from_slice(&1e6f64.to_le_bytes());
-    let e = CornerModel::load(&mut ByteReader::new(&forged), exp, true).unwrap_err();
+    let e = LunarRoverCorner::load(&mut ByteReader::new(&forged), exp, true).unwrap_err();
     assert!(e.contains("distance travelled"), "{e}");
     let mut truncated = w.buf.clone();
     truncated.pop();
-    assert!(CornerModel::load(&mut ByteReader::new(&truncated), exp, true).is_err());
+    assert!(LunarRoverCorner::load(&mut ByteReader::new(&truncated), exp, true).is_err());
 }
 
 #[test]
@@ -318,14 +318,14 @@ fn a_restored_run_must_be_one_the_corner_can_be_in() {
 fn a_small_wheel_and_a_slipping_wong_reece_wheel_start_at_rest() {
     // r = 0.015 m: the quarter car's hysteretic-soil node spacing (unused here) must not
     // refuse it. The Wong-Reece law's sinkage depends on the slip the run starts with.
-    let mut m = CornerModel::new();
+    let mut m = LunarRoverCorner::new();
     m.set_real(index("r"), 0.015).unwrap();
     m.set_real(index("m1"), 1.0).unwrap();
     m.set_real(index("m2"), 1.0).unwrap();
     m.set_real(index("h_max"), 1e-5).unwrap();
     m.initialize(0.0, Interface::CoSimulation)
         .expect("a small, light wheel");
-    let mut m = CornerModel::new();
+    let mut m = LunarRoverCorner::new();
     m.set_integer(index("load_law"), 3).unwrap();
     m.set_real(index("s"), 0.4).unwrap();
     m.initialize(0.0, Interface::CoSimulation)

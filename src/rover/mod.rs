@@ -20,7 +20,6 @@
 pub mod body;
 pub mod chassis;
 pub mod corner;
-pub mod corner_model;
 pub mod corner_run;
 pub mod rk4;
 pub mod system;

@@ -29,31 +29,16 @@ pub const PLATFORM: &str = if cfg!(windows) { "win64" } else { "linux64" };
 /// files); the other FMUs are then taken from its siblings `<dir>-<modelIdentifier>`.
 pub const FMU_DIR_ENV: &str = "LUNAR_TEST_FMU_DIR";
 
-/// Lists the workspace's FMUs for `$callback`, one `module_name: "ModelIdentifier"` pair each:
-/// the single place to add an FMU to the generic Rust suites (`tests/fmu_misuse_models.rs`
-/// makes a test module of each pair; [`WORKSPACE_FMUS`] is the list of identifiers).
-#[macro_export]
-macro_rules! workspace_fmus {
-    ($callback:ident) => {
-        $callback! {
-            lunar_rover_quarter_car: "LunarRoverQuarterCar",
-            road_profile: "RoadProfile",
-            lunar_rover_corner: "LunarRoverCorner",
-            lunar_rover_chassis: "LunarRoverChassis",
-        }
-    };
-}
-
-/// The model identifiers of a [`workspace_fmus!`] list.
-macro_rules! identifiers {
-    ($($module:ident: $id:literal),* $(,)?) => {
-        &[$($id),*]
-    };
-}
-
 /// The model identifiers of every FMU the workspace packages (the generic suites run over
-/// each): the identifiers of [`workspace_fmus!`].
-pub const WORKSPACE_FMUS: &[&str] = workspace_fmus!(identifiers);
+/// each): the registry's (`model_description::models::REGISTRY`), the quarter car first. The
+/// suites that make one test module per FMU take the same list from `lunar_rover::for_each_fmu!`.
+pub static WORKSPACE_FMUS: std::sync::LazyLock<Vec<&'static str>> =
+    std::sync::LazyLock::new(|| {
+        model_description::models::REGISTRY
+            .iter()
+            .map(|f| f.table.model_identifier)
+            .collect()
+    });
 
 /// Model identifier of the workspace's second FMU (packaging builds it with the quarter car).
 pub const ROAD_PROFILE: &str = "RoadProfile";

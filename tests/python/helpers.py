@@ -1,5 +1,6 @@
 """Helpers shared by the Python tests: validator runners, FMU rewriting, partner FMUs, SSP writing."""
 
+import os
 import re
 import shutil
 import subprocess
@@ -10,10 +11,26 @@ from pathlib import Path
 import numpy as np
 from fmpy.fmi2 import FMU2Slave
 
-#: The model identifiers of every FMU the workspace packages (each at target/fmu/<id>.fmu): the
-#: list test_workspace_fmus.py runs over, the Python twin of WORKSPACE_FMUS in
-#: tests/common/fmu.rs. A new FMU is one more entry here.
-WORKSPACE_FMUS = ("LunarRoverQuarterCar", "RoadProfile", "LunarRoverCorner", "LunarRoverChassis")
+
+def _registered_fmus():
+    """The model identifiers of the FMU registry (model_description::models::REGISTRY), in its
+    order, from the listing packaging writes beside the FMUs (target/fmu/registry.txt, or beside
+    $LRQC_FMU)."""
+    repo = Path(__file__).resolve().parents[2]
+    fmu = Path(os.environ.get("LRQC_FMU", repo / "target" / "fmu" / "LunarRoverQuarterCar.fmu"))
+    listing = fmu.with_name("registry.txt")
+    try:
+        ids = tuple(line.strip() for line in listing.read_text().splitlines() if line.strip())
+    except OSError as e:
+        raise RuntimeError(f"{listing}: {e}; build the FMUs with `cargo run --release -p packaging`") from e
+    if not ids:
+        raise RuntimeError(f"{listing} lists no FMU")
+    return ids
+
+
+#: The model identifiers of every FMU the workspace packages (each at target/fmu/<id>.fmu), the
+#: list test_workspace_fmus.py runs over: the registry's, as the Rust suites' WORKSPACE_FMUS.
+WORKSPACE_FMUS = _registered_fmus()
 
 #: Folder of the pythonfmu partner scripts.
 PARTNERS_DIR = Path(__file__).resolve().parent / "partners"

@@ -35,6 +35,7 @@ pub const TABLE: ModelTable = ModelTable {
         &SOIL_PRESET,
     ],
     variables: VARIABLES,
+    state_magic: b"LRQCSTAT",
     co_simulation: CoSimulationCapabilities {
         variable_step_size: true,
         interpolate_inputs: true,

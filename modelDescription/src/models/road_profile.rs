@@ -26,6 +26,7 @@ pub const TABLE: ModelTable = ModelTable {
     units: UNITS,
     enum_types: &[&PROFILE_METHOD, &ROAD_CLASS],
     variables: VARIABLES,
+    state_magic: b"ROADSTAT",
     co_simulation: CoSimulationCapabilities {
         variable_step_size: true,
         interpolate_inputs: false,

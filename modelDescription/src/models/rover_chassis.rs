@@ -33,6 +33,7 @@ pub const TABLE: ModelTable = ModelTable {
     units: UNITS,
     enum_types: &[],
     variables: VARIABLES,
+    state_magic: b"CHASSTAT",
     co_simulation: CoSimulationCapabilities {
         variable_step_size: true,
         interpolate_inputs: false,

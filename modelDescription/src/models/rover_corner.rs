@@ -36,6 +36,7 @@ pub const TABLE: ModelTable = ModelTable {
         &ROAD_CLASS,
     ],
     variables: VARIABLES,
+    state_magic: b"CORNERST",
     co_simulation: CoSimulationCapabilities {
         variable_step_size: true,
         interpolate_inputs: false,

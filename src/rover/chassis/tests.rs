@@ -2,8 +2,8 @@
 //! held forces, the corners and signs, the force prediction against the body on springs, the
 //! ride metrics, the saved run and its refusals.
 
-use super::fmi::ChassisModel;
 use super::*;
+use crate::fmu::rover_chassis::LunarRoverChassis;
 use crate::rover::body::{CORNERS, LRV_SEATS};
 use fmi2::export::codec::{ByteReader, ByteWriter};
 use fmi2::export::{Experiment, Interface, Model};
@@ -377,16 +377,16 @@ fn the_mtvv_does_not_depend_on_how_the_master_slices_time() {
 }
 
 /// The model saved into bytes.
-fn saved(m: &ChassisModel) -> Vec<u8> {
+fn saved(m: &LunarRoverChassis) -> Vec<u8> {
     let mut w = ByteWriter::new();
     m.save(&mut w);
     w.buf
 }
 
 /// A model loaded from `bytes` (the reader consumed exactly).
-fn loaded(bytes: &[u8], exp: Experiment) -> Result<ChassisModel, String> {
+fn loaded(bytes: &[u8], exp: Experiment) -> Result<LunarRoverChassis, String> {
     let mut r = ByteReader::new(bytes);
-    let m = ChassisModel::load(&mut r, exp, true)?;
+    let m = LunarRoverChassis::load(&mut r, exp, true)?;
     if r.remaining() != 0 {
         return Err(format!("{} bytes left", r.remaining()));
     }
@@ -407,8 +407,8 @@ const EXP: Experiment = Experiment {
 };
 
 /// A model run for 137 ms under changing forces.
-fn model_in_motion() -> ChassisModel {
-    let mut m = ChassisModel::new();
+fn model_in_motion() -> LunarRoverChassis {
+    let mut m = LunarRoverChassis::new();
     m.initialize(0.0, Interface::CoSimulation)
         .expect("initialises");
     for k in 0..137 {
@@ -636,7 +636,7 @@ fn parameters_are_refused_with_name_value_and_range() {
     }
     // Through the model: refused where the rule is the parameter's own, deferred to the
     // initialisation where it involves another one (a wheelbase too short for the seats).
-    let mut m = ChassisModel::new();
+    let mut m = LunarRoverChassis::new();
     assert!(
         m.set_real(index("x_seat"), 1.5)
             .unwrap_err()

@@ -9,7 +9,7 @@
 
 use fmi2::export::functions::*;
 use libfuzzer_sys::fuzz_target;
-use lunar_rover::fmi::QuarterCar as M;
+use lunar_rover::fmu::quarter_car::LunarRoverQuarterCar as M;
 use lunar_rover::model_description::BaseKind;
 use lunar_rover_fuzz::{Bytes, Fmu, SPECIAL_REALS, STEP_SIZES, payload_of, sealed, vr, vrs_of};
 

@@ -19,8 +19,11 @@
 use fmi2::export::envelope::{SERIAL_VERSION, fnv1a64};
 use fmi2::export::functions::*;
 use fmi2::types::*;
-use lunar_rover::fmi::QuarterCar as M;
-use lunar_rover::fmi::STATE_MAGIC as SERIAL_MAGIC;
+use lunar_rover::fmu::quarter_car::LunarRoverQuarterCar as M;
+use lunar_rover::model_description::quarter_car::TABLE;
+
+/// Magic bytes that open a serialised FMU state of the quarter car.
+const SERIAL_MAGIC: &[u8; 8] = TABLE.state_magic;
 use lunar_rover::model_description::{self as md, BaseKind};
 use std::cell::RefCell;
 use std::ffi::{CStr, CString, c_char, c_void};

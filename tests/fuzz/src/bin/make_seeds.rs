@@ -7,7 +7,7 @@
 //! `cargo +nightly run --release --bin make_seeds -- <corpus dir>` (tests/fuzz/run.sh does it).
 
 use fmi2::export::functions::*;
-use lunar_rover::fmi::QuarterCar as M;
+use lunar_rover::fmu::quarter_car::LunarRoverQuarterCar as M;
 use lunar_rover_fuzz::{Fmu, payload_of, vr};
 use std::path::PathBuf;
 

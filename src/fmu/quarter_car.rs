@@ -1,33 +1,20 @@
-//! [`QuarterCar`]: the model behind `LunarRoverQuarterCar`'s FMI functions.
+//! [`LunarRoverQuarterCar`]: the quarter car behind its FMU's FMI functions (Co-Simulation and
+//! Model Exchange), and its part of a serialised FMU state ([`state`]).
+
+pub mod state;
 
 use crate::checked::CheckedSimulation;
 use crate::dynamics::NS;
 use crate::error::SimError;
 use crate::input_derivatives::InputDerivatives;
-use crate::jacobian::{INPUT_NAMES, Known, Output, Unknown};
+use crate::jacobian::{Known, Output, Unknown, input_index};
+use crate::model_description::quarter_car::{RealInput, RealOutput};
 use crate::model_description::{self as md, Causality};
 use crate::outputs::Outputs;
 use crate::params::{Inputs, Params};
 use crate::simulation::{N_EVENT_INDICATORS, NOMINALS, Simulation};
 use fmi2::export::codec::{ByteReader, ByteWriter};
-use fmi2::export::{EventUpdate, Experiment, Interface, Model, ModelExchangeSizes, ModelInfo};
-
-/// The static description of the quarter car for the FMI layer.
-static INFO: ModelInfo = ModelInfo {
-    identifier: md::MODEL_IDENTIFIER,
-    guid: md::GUID,
-    variables: md::VARIABLES,
-    vrs: &md::quarter_car::VARIABLE_VRS,
-    real_index: &md::quarter_car::REAL_INDEX,
-    integer_index: &md::quarter_car::INTEGER_INDEX,
-    boolean_index: &md::quarter_car::BOOLEAN_INDEX,
-    log_categories: md::LOG_CATEGORIES,
-    state_magic: super::STATE_MAGIC,
-    model_exchange: Some(ModelExchangeSizes {
-        states: NS,
-        event_indicators: N_EVENT_INDICATORS,
-    }),
-};
+use fmi2::export::{EventUpdate, Experiment, Interface, Model, ModelInfo};
 
 // The state vector of the physics is the one the model description declares.
 const _: () = assert!(NS == md::NUMBER_OF_CONTINUOUS_STATES);
@@ -36,7 +23,7 @@ const _: () = assert!(N_EVENT_INDICATORS == md::NUMBER_OF_EVENT_INDICATORS);
 /// The quarter car behind the FMI layer. Its parameters and inputs have one owner at a time:
 /// before the run the model holds them; during the run the simulation does.
 #[derive(Clone, Debug)]
-pub struct QuarterCar {
+pub struct LunarRoverQuarterCar {
     phase: Phase,
     /// Time derivatives of the inputs for the next step (fmi2SetRealInputDerivatives; all zero:
     /// held inputs). Cleared by every step, and an input's by a new value of it.
@@ -59,7 +46,7 @@ enum Phase {
     Running(CheckedSimulation),
 }
 
-impl QuarterCar {
+impl LunarRoverQuarterCar {
     /// The running simulation, if the run has started.
     pub fn run(&self) -> Option<&CheckedSimulation> {
         match &self.phase {
@@ -103,7 +90,7 @@ impl QuarterCar {
     }
 
     /// The outputs before the run, from a simulation built once from the current values.
-    /// Apart from [`QuarterCar::outputs`] (whose every getter call would otherwise reserve and
+    /// Apart from [`LunarRoverQuarterCar::outputs`] (whose every getter call would otherwise reserve and
     /// probe this path's large stack frame).
     #[cold]
     #[inline(never)]
@@ -198,11 +185,11 @@ impl QuarterCar {
     }
 }
 
-impl Model for QuarterCar {
-    const INFO: &'static ModelInfo = &INFO;
+impl Model for LunarRoverQuarterCar {
+    const INFO: &'static ModelInfo = &md::quarter_car::MODEL_INFO;
 
     fn new() -> Self {
-        QuarterCar {
+        LunarRoverQuarterCar {
             phase: Phase::Setup {
                 params: Params::default(),
                 inputs: Inputs::default(),
@@ -279,17 +266,21 @@ impl Model for QuarterCar {
         for &i in unknowns {
             rows.push(match md::quarter_car::derivative_position(i) {
                 Some(k) => Some(Unknown::Derivative(k)),
-                None => Output::from_name(md::VARIABLES[i].name).map(Unknown::Output),
+                None => RealOutput::from_index(i)
+                    .and_then(Output::of)
+                    .map(Unknown::Output),
             });
         }
         let mut columns = Vec::with_capacity(knowns.len());
         for &i in knowns {
-            let name = md::VARIABLES[i].name;
             columns.push(match md::quarter_car::state_position(i) {
                 Some(k) => Known::State(k),
-                None => match INPUT_NAMES.iter().position(|n| *n == name) {
-                    Some(u) => Known::Input(u),
-                    None => return Err(format!("'{name}' is not a known of this model")),
+                None => match RealInput::from_index(i) {
+                    Some(u) => Known::Input(input_index(u)),
+                    None => {
+                        let name = md::VARIABLES[i].name;
+                        return Err(format!("'{name}' is not a known of this model"));
+                    }
                 },
             });
         }
@@ -312,7 +303,6 @@ impl Model for QuarterCar {
 
     fn get_real_output_derivative(&mut self, index: usize, order: i32) -> Result<f64, String> {
         let name = md::VARIABLES[index].name;
-        const PROVIDED: &str = "y1, y2, v1, v2, X and Fz";
         if order != 1 {
             return Err(format!(
                 "order {order} of '{name}' (maxOutputDerivativeOrder = 1)"
@@ -324,17 +314,14 @@ impl Model for QuarterCar {
         let od = sim
             .output_derivatives_now(Some(&rates))
             .map_err(|e| e.to_string())?;
-        match name {
-            "y1" => Ok(od.y1[0]),
-            "y2" => Ok(od.y2[0]),
-            "v1" => Ok(od.v1[0]),
-            "v2" => Ok(od.v2[0]),
-            "X" => Ok(od.x[0]),
-            "Fz" => Ok(od.fz),
-            _ => Err(format!(
-                "'{name}': output derivatives are provided for {PROVIDED}"
-            )),
-        }
+        let output = RealOutput::from_index(index)
+            .ok_or_else(|| format!("'{name}' is not a Real output"))?;
+        od.first_derivative(output).ok_or_else(|| {
+            format!(
+                "'{name}': output derivatives are provided for {}",
+                crate::jacobian::OutputDerivatives::PROVIDED
+            )
+        })
     }
 
     fn set_real_input_derivative(
@@ -343,8 +330,14 @@ impl Model for QuarterCar {
         order: i32,
         value: f64,
     ) -> Result<(), String> {
+        let input = RealInput::from_index(index).ok_or_else(|| {
+            format!(
+                "'{}' is not a continuous Real input",
+                md::VARIABLES[index].name
+            )
+        })?;
         let mut d = self.input_derivatives;
-        d.set(md::VARIABLES[index].name, order, value)?;
+        d.set(input, order, value)?;
         self.input_derivatives = d;
         Ok(())
     }
@@ -393,7 +386,9 @@ impl Model for QuarterCar {
                 inputs.set_real(index, value);
                 self.set_inputs(inputs)?;
                 // A new value starts a new polynomial: its derivatives are set again if any.
-                self.input_derivatives.clear(var.name);
+                if let Some(input) = RealInput::from_index(index) {
+                    self.input_derivatives.clear(input);
+                }
                 Ok(())
             }
             Causality::Parameter => match &mut self.phase {
@@ -492,7 +487,7 @@ impl Model for QuarterCar {
     }
 
     fn save(&self, w: &mut ByteWriter) {
-        super::state::save(self.params(), self.inputs(), self.run().map(|s| s.sim()), w);
+        state::save(self.params(), self.inputs(), self.run().map(|s| s.sim()), w);
         for d in self.input_derivatives.all() {
             w.f64(d);
         }
@@ -503,7 +498,7 @@ impl Model for QuarterCar {
         experiment: Experiment,
         _running: bool,
     ) -> Result<Self, String> {
-        let (params, inputs, sim) = super::state::load(r, experiment.start)?;
+        let (params, inputs, sim) = state::load(r, experiment.start)?;
         let phase = match sim {
             None => Phase::Setup {
                 params,
@@ -518,7 +513,7 @@ impl Model for QuarterCar {
             *v = r.f64()?;
         }
         let input_derivatives = InputDerivatives::from_all(d)?;
-        Ok(QuarterCar {
+        Ok(LunarRoverQuarterCar {
             phase,
             input_derivatives,
         })
@@ -542,7 +537,7 @@ mod tests {
 
     #[test]
     fn states_and_derivatives_read_by_table_index_are_the_simulation_s() {
-        let mut m = QuarterCar::new();
+        let mut m = LunarRoverQuarterCar::new();
         m.initialize(0.0, Interface::ModelExchange).expect("starts");
         let mut x = [0.0; NS];
         m.me_states(&mut x).expect("states");

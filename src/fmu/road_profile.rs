@@ -8,10 +8,7 @@
 use crate::codec::{ByteReader, ByteWriter};
 use crate::error::ParamError;
 use crate::model_description::enums::ProfileMethod;
-use crate::model_description::road_profile::{
-    self as md, BOOLEAN_INDEX, GUID, INTEGER_INDEX, Inputs, Outputs, Params, REAL_INDEX,
-    VARIABLE_VRS,
-};
+use crate::model_description::road_profile::{self as md, Inputs, Outputs, Params};
 use crate::params::{RoadMethod, V_LIMIT};
 use crate::road::{RoadClass, RoadSpectrum};
 use crate::table_params;
@@ -84,27 +81,13 @@ impl Run {
 
 /// The road profile behind `RoadProfile`'s FMI functions.
 #[derive(Clone, Debug)]
-pub struct RoadSource {
+pub struct RoadProfile {
     params: Params,
     inputs: Inputs,
     run: Option<Run>,
 }
 
-/// The static description of the road profile for the FMI layer.
-static INFO: ModelInfo = ModelInfo {
-    identifier: md::TABLE.model_identifier,
-    guid: GUID,
-    variables: md::TABLE.variables,
-    vrs: &VARIABLE_VRS,
-    real_index: &REAL_INDEX,
-    integer_index: &INTEGER_INDEX,
-    boolean_index: &BOOLEAN_INDEX,
-    log_categories: md::TABLE.log_categories,
-    state_magic: b"ROADSTAT",
-    model_exchange: None,
-};
-
-impl RoadSource {
+impl RoadProfile {
     /// The parameters.
     pub fn params(&self) -> &Params {
         &self.params
@@ -131,11 +114,11 @@ impl RoadSource {
     }
 }
 
-impl Model for RoadSource {
-    const INFO: &'static ModelInfo = &INFO;
+impl Model for RoadProfile {
+    const INFO: &'static ModelInfo = &md::MODEL_INFO;
 
     fn new() -> Self {
-        RoadSource {
+        RoadProfile {
             params: Params::default(),
             inputs: Inputs::default(),
             run: None,
@@ -267,7 +250,7 @@ impl Model for RoadSource {
         let params: Params = table_params::load(r)?;
         let inputs = Inputs { v: r.f64()? };
         inputs.check_declared_ranges().map_err(|e| e.to_string())?;
-        let mut source = RoadSource {
+        let mut source = RoadProfile {
             params,
             inputs,
             run: None,
@@ -319,7 +302,7 @@ mod tests {
                 crate::terrain::Terrain::Profile { road, .. } => road,
                 _ => panic!("a profile"),
             };
-            let mut src = RoadSource::new();
+            let mut src = RoadProfile::new();
             src.params.road_method = method;
             src.params.seed = 7;
             src.params.x_offset = -2.5;
@@ -383,14 +366,14 @@ mod tests {
             start: 0.0,
             stop: None,
         };
-        let mut a = RoadSource::new();
+        let mut a = RoadProfile::new();
         a.initialize(0.0, Interface::CoSimulation).unwrap();
         for k in 0..37 {
             a.do_step(k as f64 * 1e-3, 1e-3).unwrap();
         }
         let mut w = ByteWriter::new();
         a.save(&mut w);
-        let mut b = RoadSource::load(&mut ByteReader::new(&w.buf), exp, true).expect("loads");
+        let mut b = RoadProfile::load(&mut ByteReader::new(&w.buf), exp, true).expect("loads");
         for k in 37..80 {
             a.do_step(k as f64 * 1e-3, 1e-3).unwrap();
             b.do_step(k as f64 * 1e-3, 1e-3).unwrap();
@@ -400,7 +383,7 @@ mod tests {
         let mut forged = w.buf.clone();
         let n = forged.len();
         forged[n - 8..].copy_from_slice(&1e6f64.to_le_bytes());
-        let e = RoadSource::load(&mut ByteReader::new(&forged), exp, true).unwrap_err();
+        let e = RoadProfile::load(&mut ByteReader::new(&forged), exp, true).unwrap_err();
         assert!(e.contains("distance X = 1000000 m"), "{e}");
     }
 }

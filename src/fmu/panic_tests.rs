@@ -3,7 +3,7 @@
 //! getters and fmi2FreeInstance still work. Run on Linux and, cross-compiled, under Wine
 //! (`tests/win64/run.sh`): the Windows build unwinds through its own unwinder.
 
-use crate::road_source::RoadSource;
+use crate::fmu::road_profile::RoadProfile;
 use fmi2::export::codec::{ByteReader, ByteWriter};
 use fmi2::export::functions::*;
 use fmi2::export::model::{Experiment, Interface, Model, ModelInfo};
@@ -11,16 +11,16 @@ use fmi2::types::*;
 
 /// RoadProfile's model, whose `do_step` panics from [`PANIC_AT`] s on.
 #[derive(Clone, Debug)]
-struct Panicking(RoadSource);
+struct Panicking(RoadProfile);
 
 /// The communication point from which `do_step` panics, s.
 const PANIC_AT: f64 = 0.5;
 
 impl Model for Panicking {
-    const INFO: &'static ModelInfo = RoadSource::INFO;
+    const INFO: &'static ModelInfo = RoadProfile::INFO;
 
     fn new() -> Self {
-        Panicking(RoadSource::new())
+        Panicking(RoadProfile::new())
     }
     fn initialize(&mut self, start: f64, interface: Interface) -> Result<String, String> {
         self.0.initialize(start, interface)
@@ -57,7 +57,7 @@ impl Model for Panicking {
         self.0.save(w)
     }
     fn load(r: &mut ByteReader<'_>, experiment: Experiment, running: bool) -> Result<Self, String> {
-        RoadSource::load(r, experiment, running).map(Panicking)
+        RoadProfile::load(r, experiment, running).map(Panicking)
     }
 }
 

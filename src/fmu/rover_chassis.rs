@@ -1,13 +1,10 @@
-//! [`ChassisModel`]: the chassis behind `LunarRoverChassis`'s FMI functions (the generic layer
+//! [`LunarRoverChassis`]: the chassis behind `LunarRoverChassis`'s FMI functions (the generic layer
 //! of the `fmi2` crate, exported by `packaging/fmus/rover_chassis`). Co-Simulation only. The
 //! model holds the parameters and inputs as set and, after initialisation, the run with the
 //! outputs of its current instant, kept only while every one is finite.
 
-use super::ChassisRun;
-use crate::model_description::rover_chassis::{
-    self as md, BOOLEAN_INDEX, GUID, INTEGER_INDEX, Inputs, Outputs, Params, REAL_INDEX,
-    VARIABLE_VRS,
-};
+use crate::model_description::rover_chassis::{self as md, Inputs, Outputs, Params};
+use crate::rover::chassis::ChassisRun;
 use crate::table_params;
 use fmi2::export::codec::{ByteReader, ByteWriter};
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
@@ -23,27 +20,13 @@ struct Run {
 
 /// The chassis behind the FMI functions.
 #[derive(Clone, Debug)]
-pub struct ChassisModel {
+pub struct LunarRoverChassis {
     params: Params,
     inputs: Inputs,
     run: Option<Run>,
 }
 
-/// The static description of the chassis for the FMI layer.
-static INFO: ModelInfo = ModelInfo {
-    identifier: md::TABLE.model_identifier,
-    guid: GUID,
-    variables: md::TABLE.variables,
-    vrs: &VARIABLE_VRS,
-    real_index: &REAL_INDEX,
-    integer_index: &INTEGER_INDEX,
-    boolean_index: &BOOLEAN_INDEX,
-    log_categories: md::TABLE.log_categories,
-    state_magic: b"CHASSTAT",
-    model_exchange: None,
-};
-
-impl ChassisModel {
+impl LunarRoverChassis {
     /// The parameters.
     pub fn params(&self) -> &Params {
         &self.params
@@ -65,11 +48,11 @@ impl ChassisModel {
     }
 }
 
-impl Model for ChassisModel {
-    const INFO: &'static ModelInfo = &INFO;
+impl Model for LunarRoverChassis {
+    const INFO: &'static ModelInfo = &md::MODEL_INFO;
 
     fn new() -> Self {
-        ChassisModel {
+        LunarRoverChassis {
             params: Params::default(),
             inputs: Inputs::default(),
             run: None,
@@ -213,7 +196,7 @@ impl Model for ChassisModel {
             }
             f => return Err(format!("bad run flag {f}")),
         };
-        Ok(ChassisModel {
+        Ok(LunarRoverChassis {
             params,
             inputs,
             run,

@@ -1,20 +1,17 @@
-//! `LunarRoverCorner`: one corner of the rover ([`super::corner::Corner`], run by
-//! [`super::corner_run::CornerRun`]) behind the generic FMI 2.0 layer, for the rover as a
+//! `LunarRoverCorner`: one corner of the rover ([`crate::rover::corner::Corner`], run by
+//! [`crate::rover::corner_run::CornerRun`]) behind the generic FMI 2.0 layer, for the rover as a
 //! system of FMUs: inputs the chassis attachment point's height `z_a` and velocity `v_a`
 //! (deviations from static, held over each communication step), output the suspension's
 //! force `F` on the chassis (deviation from static), plus the wheel's own outputs and metrics.
 
-use super::corner::{Corner, Track};
-use super::corner_run::{CornerInputs, CornerRun, STATES};
 use crate::codec::{ByteReader, ByteWriter};
 use crate::error::{ParamError, SimError};
 use crate::model_description::enums::{ContactModel, CornerContactModel, CornerRoadMethod};
-use crate::model_description::rover_corner::{
-    self as md, BOOLEAN_INDEX, Calculated, GUID, INTEGER_INDEX, Inputs, Outputs, Params,
-    REAL_INDEX, VARIABLE_VRS,
-};
+use crate::model_description::rover_corner::{self as md, Calculated, Inputs, Outputs, Params};
 use crate::params::RoadMethod;
 use crate::params::V_LIMIT;
+use crate::rover::corner::{Corner, Track};
+use crate::rover::corner_run::{CornerInputs, CornerRun, STATES};
 use crate::table_params;
 use fmi2::export::instance::within_declared_bounds;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
@@ -100,25 +97,11 @@ impl Params {
 
 /// The corner behind `LunarRoverCorner`'s FMI functions.
 #[derive(Clone, Debug)]
-pub struct CornerModel {
+pub struct LunarRoverCorner {
     params: Params,
     inputs: Inputs,
     run: Option<CornerRun>,
 }
-
-/// The static description of the corner for the FMI layer.
-static INFO: ModelInfo = ModelInfo {
-    identifier: md::TABLE.model_identifier,
-    guid: GUID,
-    variables: md::TABLE.variables,
-    vrs: &VARIABLE_VRS,
-    real_index: &REAL_INDEX,
-    integer_index: &INTEGER_INDEX,
-    boolean_index: &BOOLEAN_INDEX,
-    log_categories: md::TABLE.log_categories,
-    state_magic: b"CORNERST",
-    model_exchange: None,
-};
 
 /// The inputs of a run.
 fn run_inputs(i: &Inputs) -> CornerInputs {
@@ -174,7 +157,7 @@ fn calculated_of(corner: &Corner) -> Calculated {
     }
 }
 
-impl CornerModel {
+impl LunarRoverCorner {
     /// The parameters.
     pub fn params(&self) -> &Params {
         &self.params
@@ -211,11 +194,11 @@ impl CornerModel {
     }
 }
 
-impl Model for CornerModel {
-    const INFO: &'static ModelInfo = &INFO;
+impl Model for LunarRoverCorner {
+    const INFO: &'static ModelInfo = &md::MODEL_INFO;
 
     fn new() -> Self {
-        CornerModel {
+        LunarRoverCorner {
             params: Params::default(),
             inputs: Inputs::default(),
             run: None,
@@ -366,7 +349,7 @@ impl Model for CornerModel {
             s: r.f64()?,
         };
         inputs.check_declared_ranges().map_err(|e| e.to_string())?;
-        let mut model = CornerModel {
+        let mut model = LunarRoverCorner {
             params,
             inputs,
             run: None,
