@@ -19,17 +19,71 @@
 //!
 //! `--dump FILE` writes the a1 samples (m/s^2, 1 ms apart) of every case's error run, one case
 //! per line in full precision, to compare builds bit for bit.
+//!
+//! The flags are parsed strictly (module `args`): an unknown flag, a missing or unparsable
+//! value is an error listing the accepted flags (exit status 2); `--help` lists them.
 
+// The crate root's modules resolve from src/bin/, where every file is a binary of its own.
+#[path = "bench/args.rs"]
+mod args;
+
+use args::{Command, Options};
 use lunar_rover::{ContactModel, Inputs, LoadLaw, Params, Simulation};
 use std::time::Instant;
 
-fn arg(name: &str, default: f64) -> f64 {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
+/// The cases of the core benchmark, in the order they run.
+const CASES: [(ContactModel, LoadLaw); 6] = [
+    (ContactModel::Soil, LoadLaw::Paper),
+    (ContactModel::Soil, LoadLaw::Bekker),
+    (ContactModel::Soil, LoadLaw::WongReece),
+    (ContactModel::Soil, LoadLaw::WongReeceQuadrature),
+    (ContactModel::SoilHysteretic, LoadLaw::Paper),
+    (ContactModel::Rigid, LoadLaw::Paper),
+];
+
+/// The name of a case, what `--only` selects (ignoring ASCII case).
+fn label(cm: ContactModel, law: LoadLaw) -> String {
+    format!("{cm:?}/{}", law.name())
+}
+
+/// The settings of the command line, or the exit: 0 after `--help`, 2 after an error.
+fn options() -> Options {
+    let defaults = Options {
+        duration: 1000.0,
+        reference_duration: 100.0,
+        repeat: 3,
+        h_max: Params::default().h_max,
+        seed: Params::default().seed,
+        speed_kmh: Inputs::default().v * 3.6,
+        only: None,
+        dump: None,
+    };
+    let labels: Vec<String> = CASES.iter().map(|(cm, law)| label(*cm, *law)).collect();
+    let mut choices: Vec<&str> = labels.iter().map(String::as_str).collect();
+    choices.push("fmi");
+    let parsed = std::env::args_os()
+        .skip(1)
+        .map(|a| {
+            a.into_string().map_err(|a| {
+                format!(
+                    "bench: argument {a:?} is not valid UTF-8\n\n{}",
+                    args::usage()
+                )
+            })
+        })
+        .collect::<Result<Vec<String>, String>>()
+        .and_then(|a| args::parse(a, defaults, &choices));
+    match parsed {
+        Ok(Command::Run(o)) => o,
+        Ok(Command::Help) => {
+            print!("{}", args::usage());
+            std::process::exit(0);
+        }
+        Err(e) => {
+            eprint!("{e}");
+            std::process::exit(2);
+        }
+    }
 }
 
 /// One run of `duration` s in 1 ms communication steps.
@@ -159,12 +213,17 @@ fn rms(v: &[f64]) -> f64 {
 }
 
 fn main() {
-    let duration = arg("--duration", 1000.0);
-    let ref_duration = arg("--reference-duration", 100.0);
-    let h_max = arg("--h-max", Params::default().h_max);
-    let seed = arg("--seed", f64::from(Params::default().seed)) as i32;
-    let repeat = (arg("--repeat", 3.0) as usize).max(1);
-    let speed_kmh = arg("--speed", Inputs::default().v * 3.6);
+    let Options {
+        duration,
+        reference_duration: ref_duration,
+        repeat,
+        h_max,
+        seed,
+        speed_kmh,
+        only,
+        dump,
+    } = options();
+    let repeat = repeat.max(1);
     let v = speed_kmh / 3.6;
     println!(
         "scenario: class E, {speed_kmh} km/h, lunar nominal soil, road seed {seed}, h_max = {h_max} s; throughput over {duration} s, error over {ref_duration} s against h_max/16"
@@ -174,26 +233,9 @@ fn main() {
         "{:<16} {:<22} {:>8} {:>8} {:>10} {:>16} {:>12}",
         "contact", "load law", "best", "median", "steps / s", "rms err / rms a1", "a_w_rms err"
     );
-    let cases = [
-        (ContactModel::Soil, LoadLaw::Paper),
-        (ContactModel::Soil, LoadLaw::Bekker),
-        (ContactModel::Soil, LoadLaw::WongReece),
-        (ContactModel::Soil, LoadLaw::WongReeceQuadrature),
-        (ContactModel::SoilHysteretic, LoadLaw::Paper),
-        (ContactModel::Rigid, LoadLaw::Paper),
-    ];
-    let text_arg = |name: &str| -> Option<String> {
-        std::env::args()
-            .collect::<Vec<_>>()
-            .windows(2)
-            .find(|w| w[0] == name)
-            .map(|w| w[1].clone())
-    };
-    let only = text_arg("--only");
-    let dump = text_arg("--dump");
     let mut dumped = String::new();
-    for (cm, law) in cases {
-        let label = format!("{cm:?}/{}", law.name());
+    for (cm, law) in CASES {
+        let label = label(cm, law);
         if only
             .as_deref()
             .is_some_and(|o| !label.eq_ignore_ascii_case(o))
