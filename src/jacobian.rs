@@ -1,4 +1,4 @@
-//! Exact derivatives of the quarter car's right-hand side and outputs (issue 11 items 3 and 4),
+//! Exact derivatives of the quarter car's right-hand side and outputs,
 //! for `fmi2GetDirectionalDerivative` (Model Exchange: derivatives and outputs with respect to
 //! states and inputs; Co-Simulation: outputs with respect to inputs) and
 //! `fmi2GetRealOutputDerivatives` (time derivatives of outputs at a point).

@@ -1,4 +1,4 @@
-//! The boundary scan of issue 9: every settable Real (each parameter before initialisation, each
+//! The boundary scan: every settable Real (each parameter before initialisation, each
 //! input and tunable parameter also during the run) at its declared ends, at the representable
 //! values next to them on both sides, mid-range and at the smallest subnormals where they lie in
 //! range, under every contact model and road method it matters for, followed by tiny, normal and

@@ -1,4 +1,4 @@
-//! Output derivatives and directional derivatives through the C API (issue 11, items 3 and 4):
+//! Output derivatives and directional derivatives through the C API:
 //! every value against central finite differences of the FMU's own functions (the FMU computes
 //! them exactly: analytic or forward-mode AD), and the Jacobian's sparsity against the declared
 //! dependencies.

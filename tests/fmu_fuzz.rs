@@ -1,4 +1,4 @@
-//! Fuzzing the C ABI (issue 4, item 4) with proptest, through the packaged shared library.
+//! Fuzzing the C ABI with proptest, through the packaged shared library.
 //!
 //! (a) `fmi2DeSerializeFMUstate` gets arbitrary bytes, a valid header followed by arbitrary
 //!     bytes, truncations, bit flips and splices of valid serialised states, and valid states
@@ -1235,7 +1235,7 @@ fn regression_state_saved_with_lifting_f_ext_deserialises() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Issue 9: the findings of fresh seeds (PROPTEST_RNG_SEED=4242, 917, 31337), through the C API.
+// Regressions: the findings of fresh seeds (PROPTEST_RNG_SEED=4242, 917, 31337), through the C API.
 // ---------------------------------------------------------------------------------------------
 
 /// Serialises an instance of `settings` after `t` s of 1 ms steps (experiment 0..`stop`), with

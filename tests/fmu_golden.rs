@@ -1,4 +1,4 @@
-//! The golden results (issue 10): the outputs of 10 s runs of the default scenario and of every
+//! The golden results: the outputs of 10 s runs of the default scenario and of every
 //! contact model, load law and road method, through the FMU's C API, pinned bit for bit.
 //!
 //! For each case, every Real output and calculated parameter (by name) is read at every 1 ms

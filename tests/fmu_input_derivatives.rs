@@ -1,4 +1,4 @@
-//! Input derivatives in Co-Simulation through the C API (issue 11, item 2): a master loop of the
+//! Input derivatives in Co-Simulation through the C API: a master loop of the
 //! test's own feeds a bump road through `q_ext` at 1 ms communication steps, held or with its
 //! first derivative (`fmi2SetRealInputDerivatives`), and measures both against a reference at
 //! 1 us steps; plus the rules of the function (which variables, orders, values, states).

@@ -1,4 +1,4 @@
-//! Full FMI 2.0 Co-Simulation lifecycles through the packaged shared library (issue 3): results
+//! Full FMI 2.0 Co-Simulation lifecycles through the packaged shared library: results
 //! equal the physics core's, the model description validates and matches the archive, value
 //! references and GUID are consistent, instances are independent, Reset and FMU states
 //! reproduce runs bit for bit, and the library is self-contained.
@@ -24,7 +24,7 @@ use model_description::schema::{
     Causality, FmiModelDescription, Initial, RealVariable, Variability, VariableType,
 };
 
-/// The outputs issue 3 compares with the core at every step.
+/// The outputs compared with the core at every step.
 const COMPARED: [&str; 5] = ["y1", "y2", "Fz", "a1", "a_w_rms"];
 /// Agreement required between the FMU and the core (relative, floor 1).
 const TOL: f64 = 1e-12;
@@ -252,10 +252,7 @@ fn the_validator_finds_each_broken_model_exchange_rule() {
 #[test]
 fn capabilities_and_default_experiment_are_declared() {
     let m = &model().md;
-    let me = m
-        .model_exchange
-        .as_ref()
-        .expect("<ModelExchange> missing (issue 11)");
+    let me = m.model_exchange.as_ref().expect("<ModelExchange> missing");
     assert_eq!(me.model_identifier, md::MODEL_IDENTIFIER);
     assert!(me.can_get_and_set_fmu_state(), "ME canGetAndSetFMUstate");
     assert!(me.can_serialize_fmu_state(), "ME canSerializeFMUstate");

@@ -1,4 +1,4 @@
-//! Load (issue 4, item 3): many instances in threads of one process give the results of running
+//! Load: many instances in threads of one process give the results of running
 //! them one after another, bit for bit; instantiate/simulate/free cycles and a million
 //! `fmi2DoStep` calls do not grow the resident memory.
 //!

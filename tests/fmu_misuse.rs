@@ -1,4 +1,4 @@
-//! The misuse catalogue (issue 4 item 1), data-driven: every case names the FMI function, the
+//! The misuse catalogue of the quarter car, data-driven: every case names the FMI function, the
 //! state the instance is in, the arguments, the expected status and what the single error log
 //! line must say, and what must still work afterwards. Each `#[test]` runs one category; the
 //! `catalogue_size` test prints the count per category and in total.

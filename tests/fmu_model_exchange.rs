@@ -1,8 +1,8 @@
-//! Model Exchange (issue 11) through the packaged shared library and the C API, with a master of
+//! Model Exchange through the packaged shared library and the C API, with a master of
 //! our own (`common::me`: fixed-step RK4 or Euler, state events located by bisection on the
 //! event indicators, event iteration with fmi2NewDiscreteStates, fmi2CompletedIntegratorStep
-//! after every accepted step). The behaviour asserted is that of the shared spec (issue 11,
-//! phase 1):
+//! after every accepted step). The behaviour asserted (FMI 2.0 Model
+//! Exchange as this FMU implements it):
 //!
 //! - the layout: 21 continuous states in the order of the dynamics' state vector, each
 //!   derivative declared with `derivative=`, `numberOfEventIndicators`, nominals;

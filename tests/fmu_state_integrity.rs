@@ -1,4 +1,4 @@
-//! State integrity (issue 4, item 5) through the packaged shared library: a saved FMU state,
+//! State integrity through the packaged shared library: a saved FMU state,
 //! restored in the same instance or serialised and deserialised into a fresh one, continues bit
 //! for bit like the original run, for every contact model and road method. Every Real output is
 //! compared (the ride-metric accumulators a_w_rms, mtvv, vdv, z_peak included) and the Boolean

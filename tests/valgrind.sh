@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# valgrind memcheck over the FMU's C ABI (issue 4, items 3 and 4).
+# valgrind memcheck over the FMU's C ABI (lifecycles and a fuzz sample).
 #
 #   bash tests/valgrind.sh            # from anywhere; exits non-zero on any error or leak
 #   VALGRIND_FUZZ_CASES=0 bash tests/valgrind.sh   # skip the fuzz part

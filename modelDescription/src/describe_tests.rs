@@ -362,7 +362,7 @@ fn model_structure_lists_exactly_outputs_and_initial_unknowns() {
     assert_eq!(md.model_structure.derivatives().len(), 21);
 }
 
-/// The spec's state order and a few of its exact dependency lists (issue 11).
+/// The spec's state order and a few of its exact dependency lists.
 #[test]
 fn derivatives_point_at_their_states_in_the_order_of_the_state_vector() {
     let (d, md) = parsed(&QC);

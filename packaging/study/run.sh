@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's studies through the packaged FMU (issue 12): creates the venv and builds the FMU
+# The paper's studies through the packaged FMU: creates the venv and builds the FMU
 # when needed, then runs `python -m lunar_study` with the arguments given, from the workspace
 # root (so the default results folder is out/study). Examples:
 #

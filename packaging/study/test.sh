@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tests of the study driver and the cross-check package (issue 12), in the study venv: the
+# Tests of the study driver and the cross-check package, in the study venv: the
 # default study command end to end (figures, table, CSV), a two-worker cluster against a serial
 # run bit for bit with a failing run in the sweep, the cross-check tree (fmpy's vendor-repository
 # validation and a rerun from its files), then a short benchmark (runs per second, 1 and 2

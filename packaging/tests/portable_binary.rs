@@ -1,4 +1,4 @@
-//! The packaged binary against its baseline (issue 12, item 4): `packaging build` (the default,
+//! The packaged binary against its baseline: `packaging build` (the default,
 //! portable build unless `LUNAR_FMU_HOST_GLIBC=1`) zips a `.so` whose GLIBC symbol versions are
 //! all at or below the baseline its documentation states, read both by the packaging tool's
 //! ELF reader and independently by `objdump -T`; and the cross-check tree holds that same FMU.

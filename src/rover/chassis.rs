@@ -1,4 +1,4 @@
-//! The chassis FMU's physics (`LunarRoverChassis`, issue 13 item 2): the rover's body of
+//! The chassis FMU's physics (`LunarRoverChassis`): the rover's body of
 //! [`super::body`] as a rigid body in heave, pitch and roll under the four suspension forces of
 //! its corners, with the crew's ISO 2631-1 ride at both seats, integrated over a communication
 //! step without any FMI. The FMI side is [`fmi::ChassisModel`]; the saved run is [`saved`].

@@ -1,4 +1,4 @@
-//! The whole rover in one piece (issue 13, item 4, the monolithic reference): a rigid body in
+//! The whole rover in one piece (the monolithic reference): a rigid body in
 //! heave, pitch and roll ([`body::Body`]) on four corners ([`corner::Corner`]), each a wheel
 //! with its suspension and its contact with the terrain with the quarter car's physics
 //! (`crate::contact`, `crate::terrain`), integrated by the classical RK4 at a fixed step. It is

@@ -27,16 +27,15 @@
 //! 1e-5 m over 1000 s (1e7 steps) by an amount that depends on the step, and the error would
 //! not converge.
 //!
-//! Accuracy: the RMS error of a1 on the default scenario over 1000 s against a run at
+//! Accuracy: the benchmark measures the RMS error of a1 on the default scenario against a run at
 //! `h_max/16` (`cargo run --release --bin bench -- --only Soil/paper --reference-duration
-//! 1000`), relative to its RMS, is 5.5e-6 at 1 ms and 6.6e-7 at 0.5 ms; runs at `h_max/16` and
-//! `h_max/64` agree to ~5e-8. Other road seeds and speeds: README, Benchmark (from 12 km/h on
-//! the ride is chaotic over 100-1000 s, and only the metrics such as `a_w_rms` can be compared
-//! between step sizes).
+//! 1000`); its figures, for other road seeds and speeds too, are in `packaging/README.md`
+//! (Benchmark). Where the ride is chaotic (from 12 km/h on class E, over 100-1000 s) only the
+//! metrics such as `a_w_rms` can be compared between step sizes.
 //!
-//! Over 1000 s that figure is set by episodes of repeated long flights and hard impacts (on
-//! seed 1 around 212-237 s) in which a perturbation of the centre-of-mass velocity grows by up
-//! to 1000x in a1 before it decays again: any error made shortly before is amplified. The rules
+//! Over long runs that error is set by episodes of repeated long flights and hard impacts in
+//! which a perturbation of the centre-of-mass velocity grows by orders of magnitude in a1
+//! before it decays again: any error made shortly before is amplified. The rules
 //! above keep the local errors made there small: the graded approach to lift-off, because a
 //! step of length `s` ending at the singular point leaves ~`0.0024*C*s^2.5` in the wheel's
 //! velocity (the error would fall only as h^2.5), and the shorter steps in hard impacts,

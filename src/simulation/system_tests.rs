@@ -1,4 +1,4 @@
-//! System-level tests of the physics core (MODEL.md sections 1, 5, 7; issue 2).
+//! System-level tests of the physics core (MODEL.md sections 1, 5, 7; the speed and accuracy targets).
 
 use crate::dynamics::{self, NS};
 use crate::outputs::Outputs;
@@ -381,7 +381,7 @@ fn writes_core_reference_of_the_default_experiment() {
     assert_eq!(back.lines().count(), 10_001);
 }
 
-/// Issue 4, item 2: the harshest supported case, class H road at 18 km/h, for each contact model
+/// Robustness: the harshest supported case, class H road at 18 km/h, for each contact model
 /// with the stiff and the soft end of every parameter's studied range (MODEL.md sections 6 and
 /// 8, the soil presets), never yields NaN or Inf in any output, and Fz is never negative. A run
 /// that cannot continue must stop with an error and leave finite outputs.

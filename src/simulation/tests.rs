@@ -45,7 +45,7 @@ fn errors_at_h_and_half(p: &Params, duration: f64) -> (f64, f64) {
 
 #[test]
 fn default_step_meets_the_accuracy_target() {
-    // Issue 2: soil, paper law, class E at 10 km/h: RMS error of a1 below 1e-5 of its RMS
+    // The accuracy target: soil, paper law, class E at 10 km/h: RMS error of a1 below 1e-5 of its RMS
     // against a converged run (here h_max/16) at the default h_max.
     let p = Params::default();
     assert_eq!(p.h_max, 1e-3);

@@ -1,4 +1,4 @@
-"""Input derivatives in Co-Simulation through fmpy's FMU2Slave (issue 11, item 2): a master loop
+"""Input derivatives in Co-Simulation through fmpy's FMU2Slave: a master loop
 of the test's own feeds a bump road through q_ext at 1 ms communication steps, held or with the
 slope of the interval to the next point as its first derivative (fmi2SetRealInputDerivatives),
 against a reference at 10 us steps.

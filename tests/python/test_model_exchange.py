@@ -1,4 +1,4 @@
-"""Model Exchange through fmpy (issue 11): CVode and Euler run the default experiment for every
+"""Model Exchange through fmpy: CVode and Euler run the default experiment for every
 contact model ME accepts; CVode at rtol 1e-8 agrees with Co-Simulation on the class E road with
 many lift-offs; the events are located (the same flights as CS); the refused configurations fail
 at initialisation.
@@ -168,8 +168,8 @@ def test_external_road_runs_in_me(simulate):
     cs = simulate(fmi_type="CoSimulation", start_values=dict(values, h_max=CS_H_MAX), input=signal,
                   output_interval=STEP, output=COLUMNS)
     # fmpy interpolates a continuous input linearly in ME and holds it over each step in CS: the
-    # two follow the same road within CS's held-input error at 1 ms (issue 11 measured 1.9e-3 of
-    # peak-to-peak on a bump road).
+    # two follow the same road within CS's held-input error at 1 ms (measured on a bump
+    # road by test_input_derivatives.py).
     d = _rel(me, cs, "y2")
     print(f"external road: max |ME - CS| / ptp of y2 {d:.2e}")
     assert d <= 1e-2, f"external road: y2 of ME and CS differ by {d:.3e} of peak-to-peak"

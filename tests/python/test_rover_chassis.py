@@ -1,4 +1,4 @@
-"""LunarRoverChassis.fmu, the rover's body as an FMU of its own (issue 13): clean in both
+"""LunarRoverChassis.fmu, the rover's body as an FMU of its own: clean in both
 validators, its model description read by fmpy as its table declares it, and fmpy runs at rest
 and with a force under one corner (ISO 8855 signs)."""
 

@@ -1,6 +1,6 @@
 //! The variable table of `LunarRoverChassis`: the rover's body as a rigid body in heave, pitch
-//! and roll, an FMU of its own for the system co-simulation of one chassis and four corner FMUs
-//! (issue 13). Its inputs are the four suspension forces on the body, its outputs the heights and
+//! and roll, an FMU of its own for the system co-simulation of one chassis and four corner FMUs.
+//! Its inputs are the four suspension forces on the body, its outputs the heights and
 //! velocities of the four attachment points (states: no input reaches them directly, so the
 //! corners' direct feedthrough closes no algebraic loop), the body's motion and the crew's ride
 //! (ISO 2631-1). Every quantity is a deviation from static equilibrium; signs are ISO 8855's
