@@ -7,6 +7,7 @@
 //! first offending output. Getters then read the outputs kept here.
 
 use crate::error::SimError;
+use crate::finite::FiniteValues;
 use crate::input_derivatives::InputDerivatives;
 use crate::outputs::Outputs;
 use crate::params::{Inputs, Params};
@@ -28,22 +29,7 @@ pub struct CheckedSimulation {
 
 /// The first output of `o` that is not finite, as an error "at `context`".
 pub fn finite_outputs(o: &Outputs, context: impl FnOnce() -> String) -> Result<(), SimError> {
-    non_finite(o.first_non_finite(), context)
-}
-
-/// `found`, the first non-finite value and its name, as an error "at `context`".
-fn non_finite(
-    found: Option<(&'static str, f64)>,
-    context: impl FnOnce() -> String,
-) -> Result<(), SimError> {
-    match found {
-        Some((name, value)) => Err(SimError::NonFinite {
-            name,
-            value,
-            context: context(),
-        }),
-        None => Ok(()),
-    }
+    o.check_finite(context)
 }
 
 /// "at t = `t` s", the context of an output check.
@@ -98,7 +84,7 @@ impl CheckedSimulation {
         let outputs = &mut self.outputs;
         let result = self.sim.advance_checked(t, h, |s| {
             outputs.dynamic = s.dynamic_outputs();
-            non_finite(outputs.dynamic.first_non_finite(), at(s.time()))
+            outputs.dynamic.check_finite(at(s.time()))
         });
         if result.is_err() {
             // The simulation is back where it was: so are its outputs, bit for bit.
@@ -222,7 +208,7 @@ impl CheckedSimulation {
         {
             self.sim.refresh_continuous();
             let dynamic = self.sim.dynamic_outputs();
-            non_finite(dynamic.first_non_finite(), at(self.sim.time()))?;
+            dynamic.check_finite(at(self.sim.time()))?;
             self.outputs.dynamic = dynamic;
             self.stale = false;
         }

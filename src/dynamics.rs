@@ -247,7 +247,7 @@ pub fn stage<const FULL: bool>(
     };
     let d = y1 - y2;
     let dd = v1 - v2;
-    let spring = coef.k * d + coef.c * dd;
+    let spring = crate::suspension::force(coef.k, coef.c, d, dd);
     let a1 = (env.inputs.f_ext - spring) * coef.inv_m1;
     let a2 = (spring - coef.weight + contact.fz) * coef.inv_m2;
     let mut wk_rate = [0.0; WkFilter::ORDER];

@@ -7,9 +7,10 @@
 
 use crate::codec::{ByteReader, ByteWriter};
 use crate::error::ParamError;
+use crate::finite::FiniteValues;
 use crate::model_description::enums::ProfileMethod;
 use crate::model_description::road_profile::{self as md, Inputs, Outputs, Params};
-use crate::params::{RoadMethod, V_LIMIT};
+use crate::params::RoadMethod;
 use crate::road::{RoadClass, RoadSpectrum};
 use crate::table_params;
 use crate::terrain::ProfileRoad;
@@ -70,12 +71,9 @@ impl Run {
             q,
             q_rate: slope * v,
         };
-        match o.first_non_finite() {
-            None => Ok(o),
-            Some((name, value)) => Err(format!(
-                "{name} = {value} is not a finite number at X = {x} m"
-            )),
-        }
+        o.check_finite(|| format!("at X = {x} m"))
+            .map_err(|e| e.to_string())?;
+        Ok(o)
     }
 }
 
@@ -266,12 +264,7 @@ impl Model for RoadProfile {
                         experiment.start
                     ));
                 }
-                let limit = V_LIMIT * elapsed * (1.0 + 1e-9) + 1e-9;
-                if !(x.is_finite() && (0.0..=limit).contains(&x)) {
-                    return Err(format!(
-                        "distance X = {x} m after {elapsed} s (allowed: 0 <= X <= {V_LIMIT} m/s * {elapsed} s)"
-                    ));
-                }
+                crate::reach::check_travelled("distance X", x, elapsed)?;
                 source.initialize(experiment.start, Interface::CoSimulation)?;
                 let run = source.run.as_mut().ok_or("no run (internal error)")?;
                 run.outputs = Run::outputs(&mut run.road, &source.params, x, inputs.v)
@@ -384,6 +377,6 @@ mod tests {
         let n = forged.len();
         forged[n - 8..].copy_from_slice(&1e6f64.to_le_bytes());
         let e = RoadProfile::load(&mut ByteReader::new(&forged), exp, true).unwrap_err();
-        assert!(e.contains("distance X = 1000000 m"), "{e}");
+        assert!(e.contains("distance X = 1000000 m after"), "{e}");
     }
 }

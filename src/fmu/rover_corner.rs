@@ -6,10 +6,10 @@
 
 use crate::codec::{ByteReader, ByteWriter};
 use crate::error::{ParamError, SimError};
+use crate::finite::FiniteValues;
 use crate::model_description::enums::{ContactModel, CornerContactModel, CornerRoadMethod};
 use crate::model_description::rover_corner::{self as md, Calculated, Inputs, Outputs, Params};
 use crate::params::RoadMethod;
-use crate::params::V_LIMIT;
 use crate::rover::corner::{Corner, Track};
 use crate::rover::corner_run::{CornerInputs, CornerRun, STATES};
 use crate::table_params;
@@ -138,13 +138,9 @@ fn outputs_of(run: &mut CornerRun, inputs: &Inputs) -> Result<Outputs, String> {
         z_rms: m.z_rms,
         z_peak: m.z_peak,
     };
-    match o.first_non_finite() {
-        None => Ok(o),
-        Some((name, value)) => Err(format!(
-            "{name} = {value} is not a finite number at t = {} s",
-            run.time()
-        )),
-    }
+    o.check_finite(|| format!("at t = {} s", run.time()))
+        .map_err(|e| e.to_string())?;
+    Ok(o)
 }
 
 /// The calculated parameters of `corner`.
@@ -187,10 +183,9 @@ impl LunarRoverCorner {
             Some(run) => calculated_of(run.corner()),
             None => calculated_of(self.trial_run()?.corner()),
         };
-        match c.first_non_finite() {
-            None => Ok(c),
-            Some((name, value)) => Err(format!("{name} = {value} is not a finite number")),
-        }
+        c.check_finite(|| "among the calculated parameters".into())
+            .map_err(|e| e.to_string())?;
+        Ok(c)
     }
 }
 
@@ -389,13 +384,11 @@ impl Model for LunarRoverCorner {
                 // The distance a run can have reached: a master cannot make the corner
                 // generate road without bound.
                 let elapsed = t - experiment.start;
-                let reach = V_LIMIT * elapsed.max(0.0) * (1.0 + 1e-9) + 1e-9;
-                let travelled = x[2] - model.params.x_start;
-                if !(travelled.is_finite() && (-1e-9..=reach).contains(&travelled)) {
-                    return Err(format!(
-                        "distance travelled {travelled} m after {elapsed} s (allowed: 0 to {V_LIMIT} m/s * {elapsed} s)"
-                    ));
-                }
+                crate::reach::check_travelled(
+                    "distance travelled",
+                    x[2] - model.params.x_start,
+                    elapsed,
+                )?;
                 let mut run = CornerRun::restore(corner, experiment.start, t, x, peaks)?;
                 outputs_of(&mut run, &model.inputs)
                     .map_err(|e| format!("it is no state of this model: {e}"))?;

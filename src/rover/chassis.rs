@@ -53,6 +53,7 @@ mod tests;
 
 use super::body::{Body, BodyState, HEAVE, HEAVE_RATE, PITCH, PITCH_RATE, ROLL, ROLL_RATE};
 use crate::error::ParamError;
+use crate::finite::FiniteValues;
 use crate::metrics::running_rms::MAX_SAMPLES;
 use crate::metrics::{RunningRms, WkFilter};
 use crate::model_description::rover_chassis::{Inputs, Outputs, Params};
@@ -462,13 +463,9 @@ impl ChassisRun {
     /// that is not).
     pub fn checked_outputs(&self, forces: &[f64; 4]) -> Result<Outputs, String> {
         let o = self.outputs(forces);
-        match o.first_non_finite() {
-            None => Ok(o),
-            Some((name, value)) => Err(format!(
-                "{name} = {value} is not a finite number at t = {} s",
-                self.t
-            )),
-        }
+        o.check_finite(|| format!("at t = {} s", self.t))
+            .map_err(|e| e.to_string())?;
+        Ok(o)
     }
 
     /// The step from `t` s (the run's time, to the master's rounding) to `t + h` under the held

@@ -192,7 +192,7 @@ impl Corner {
     /// point at (`z_a` m, `v_a` m/s) from static and the wheel at (`y2` m, `v2` m/s), N.
     pub fn suspension(&self, z_a: f64, v_a: f64, y2: f64, v2: f64) -> f64 {
         let p = &self.params;
-        p.k * (self.static_height + z_a - y2) + p.c * (v_a - v2)
+        crate::suspension::force(p.k, p.c, self.static_height + z_a - y2, v_a - v2)
     }
 
     /// Suspension deflection from static (attachment point minus wheel: positive when the

@@ -234,18 +234,11 @@ impl Simulation {
         if self.continuous.is_some() {
             return self.check_restored_continuous();
         }
-        // Rounding of the sums: a relative 1e-9 of the bound, and 1e-9 absolute.
-        let slack = |bound: f64| bound + 1e-9 * (1.0 + bound.abs());
         let x = &self.xs[self.cur & 1];
         let distance = x[dynamics::X];
-        let travelled = distance - self.params.x_start;
-        if !(travelled >= 0.0 && travelled <= slack(crate::params::V_LIMIT * elapsed)) {
-            return Err(format!(
-                "position X = {distance} m after {elapsed} s from X0 = {} m (allowed: 0 <= X - X0 <= {} m/s * {elapsed} s)",
-                self.params.x_start,
-                crate::params::V_LIMIT
-            ));
-        }
+        let x0 = self.params.x_start;
+        crate::reach::check_travelled("X - X0", distance - x0, elapsed)
+            .map_err(|e| format!("{e}, with X = {distance} m and X0 = {x0} m"))?;
         for (i, v) in x.iter().enumerate().skip(dynamics::I_AW2) {
             if *v < 0.0 {
                 return Err(format!(
@@ -254,7 +247,7 @@ impl Simulation {
                 ));
             }
         }
-        if x[dynamics::I_AIR] > slack(elapsed) {
+        if x[dynamics::I_AIR] > crate::reach::with_slack(elapsed) {
             return Err(format!(
                 "time airborne {} s after {elapsed} s (allowed: at most the elapsed time)",
                 x[dynamics::I_AIR]

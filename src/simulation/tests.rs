@@ -145,7 +145,7 @@ fn a_wheel_started_at_x0_rolls_the_road_from_there() {
             .expect("restores");
         let mut d = Simulation::start(&front, inputs, 0.0).expect("front again");
         let e = d.restore(&mut ByteReader::new(&saved.buf)).unwrap_err();
-        assert!(e.contains("from X0 = 0 m"), "{cm:?}: {e}");
+        assert!(e.contains("and X0 = 0 m"), "{cm:?}: {e}");
     }
 }
 
