@@ -9,7 +9,7 @@
 use crate::error::SimError;
 use crate::finite::FiniteValues;
 use crate::input_derivatives::InputDerivatives;
-use crate::outputs::Outputs;
+use crate::outputs::Readout;
 use crate::params::{Inputs, Params};
 use crate::simulation::Simulation;
 
@@ -22,13 +22,13 @@ use crate::simulation::Simulation;
 #[derive(Clone, Debug)]
 pub struct CheckedSimulation {
     sim: Simulation,
-    outputs: Outputs,
+    outputs: Readout,
     /// The time or state was set since the outputs were evaluated (Model Exchange).
     stale: bool,
 }
 
 /// The first output of `o` that is not finite, as an error "at `context`".
-pub fn finite_outputs(o: &Outputs, context: impl FnOnce() -> String) -> Result<(), SimError> {
+pub fn finite_outputs(o: &Readout, context: impl FnOnce() -> String) -> Result<(), SimError> {
     o.check_finite(context)
 }
 
@@ -73,7 +73,7 @@ impl CheckedSimulation {
     }
 
     /// The outputs at the current time, all finite.
-    pub fn outputs(&self) -> &Outputs {
+    pub fn outputs(&self) -> &Readout {
         &self.outputs
     }
 
@@ -331,7 +331,7 @@ mod tests {
 
     #[test]
     fn a_change_that_makes_an_output_non_finite_is_undone() {
-        let bits = |o: &Outputs| o.bits();
+        let bits = |o: &Readout| o.bits();
         let mut sim = Simulation::new(&Params::default()).expect("start");
         sim.advance(0.0, 0.05).expect("step");
         // A suspension stretched by 1e301 m (injected: no valid setting gets there) has finite

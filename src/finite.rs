@@ -31,25 +31,21 @@ pub fn check(
     }
 }
 
-/// Implements [`FiniteValues`] for generated structs with an inherent `first_non_finite`.
+/// Implements [`FiniteValues`] for generated structs with an inherent `first_non_finite`
+/// (invoked for every registered FMU's outputs and calculated parameters by the generated
+/// `model_description` module).
 macro_rules! finite_values {
     ($($t:ty),* $(,)?) => {$(
-        impl FiniteValues for $t {
+        impl $crate::finite::FiniteValues for $t {
             fn first_non_finite_value(&self) -> Option<(&'static str, f64)> {
                 <$t>::first_non_finite(self)
             }
         }
     )*};
 }
+pub(crate) use finite_values;
 
-finite_values!(
-    crate::outputs::Outputs,
-    crate::model_description::quarter_car::Outputs,
-    crate::model_description::road_profile::Outputs,
-    crate::model_description::rover_corner::Outputs,
-    crate::model_description::rover_corner::Calculated,
-    crate::model_description::rover_chassis::Outputs,
-);
+finite_values!(crate::outputs::Readout);
 
 #[cfg(test)]
 mod tests {

@@ -3,18 +3,19 @@
 //! and the calculated parameters, which change only with the parameters and the tunable
 //! suspension.
 
-pub use crate::model_description::quarter_car::{Calculated, Outputs as DynamicOutputs};
+pub use crate::model_description::quarter_car::{Calculated, Outputs};
 
-/// Every output and calculated parameter at one instant, SI units.
+/// What the quarter car reads out at one instant: every output and calculated parameter, SI
+/// units.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Outputs {
+pub struct Readout {
     /// The outputs that change with the state.
-    pub dynamic: DynamicOutputs,
+    pub dynamic: Outputs,
     /// The calculated parameters.
     pub calculated: Calculated,
 }
 
-impl Outputs {
+impl Readout {
     /// The value of the output or calculated parameter called `name` (its FMI name;
     /// `in_contact` as 0 or 1).
     pub fn get(&self, name: &str) -> Option<f64> {

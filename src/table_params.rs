@@ -26,7 +26,8 @@ pub trait TableParams: Clone + Default {
     fn validate(&self) -> Result<(), ParamError>;
 }
 
-/// Implements [`TableParams`] for a generated `Params` of `$table`, with its `validate`.
+/// Implements [`TableParams`] for a generated `Params` of `$table`, with its `validate`
+/// (invoked for every registered FMU by the generated `model_description` module).
 macro_rules! table_params {
     ($params:ty, $table:expr) => {
         impl $crate::table_params::TableParams for $params {
@@ -54,6 +55,8 @@ macro_rules! table_params {
         }
     };
 }
+
+pub(crate) use table_params;
 
 /// Accepts `next` (the parameters with the one at `index` changed) unless a rule about that
 /// parameter refuses it: a rule that also involves others (`c1 + c2 < 1`, a seat beyond a
@@ -126,53 +129,4 @@ pub fn load<P: TableParams>(r: &mut ByteReader<'_>) -> Result<P, String> {
         }
     }
     Ok(params)
-}
-
-table_params!(
-    crate::model_description::road_profile::Params,
-    crate::model_description::road_profile::TABLE
-);
-table_params!(
-    crate::model_description::rover_corner::Params,
-    crate::model_description::rover_corner::TABLE
-);
-table_params!(
-    crate::model_description::rover_chassis::Params,
-    crate::model_description::rover_chassis::TABLE
-);
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model_description::rover_corner::{NAME_INDEX, Params};
-
-    fn index(name: &str) -> usize {
-        NAME_INDEX
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, i)| *i)
-            .expect("declared")
-    }
-
-    #[test]
-    fn parameters_round_trip_and_a_rule_refuses_only_its_own_parameter() {
-        let p = with_real(&Params::default(), index("x_offset"), -2.29).unwrap();
-        let p = with_integer(&p, index("track"), 1).unwrap();
-        let mut w = ByteWriter::new();
-        save(&p, &mut w);
-        let q: Params = load(&mut ByteReader::new(&w.buf)).unwrap();
-        assert_eq!(q.x_offset, -2.29);
-        assert_eq!(q.track, 1);
-        // track = 2 breaks the track's own rule; c1 = 0.9 breaks `c1 + c2 < 1`, a rule on two.
-        let e = with_integer(&p, index("track"), 2).unwrap_err();
-        assert!(e.contains("track = 2"), "{e}");
-        assert!(with_real(&p, index("c1"), 0.9).is_ok());
-        let e = with_real(&p, index("F"), 1.0).unwrap_err();
-        assert!(e.contains("'F' cannot be set"), "{e}");
-        // A Real outside its declared range in a saved state.
-        let mut bad = w.buf.clone();
-        bad[..8].copy_from_slice(&(-1.0f64).to_le_bytes());
-        let e = load::<Params>(&mut ByteReader::new(&bad)).unwrap_err();
-        assert!(e.contains('r'), "{e}");
-    }
 }

@@ -72,7 +72,7 @@ fn config() -> ProptestConfig {
     }
 }
 
-/// The message a caught panic logs (see `src/fmi/exports.rs`): never acceptable.
+/// The message a caught panic logs (see `src/fmi2/src/export/functions/mod.rs`): never acceptable.
 const PANIC_MARK: &str = "panic was caught";
 
 /// Fails the case if any record reports a caught panic or a fatal status.

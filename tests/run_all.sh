@@ -13,6 +13,9 @@ step() { printf '\n=== [%d s] %s\n' "$SECONDS" "$*"; }
 # Every FMU carries linux64 and win64 binaries here: a win64 toolchain that cannot be made fails
 # the suite (a local build without it says so and packages linux64 alone).
 export LUNAR_FMU_WIN64=require
+# Every packaging build here includes the registry's test models (SpringDamper), so that every
+# generic suite, Rust, Wine and Python, also runs over an FMU that is no part of the product.
+export LUNAR_FMU_TEST_MODELS=1
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -20,7 +23,7 @@ cargo fmt --all -- --check
 step "cargo clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
-step "build the FMUs (target/fmu/*.fmu: linux64 and win64 binaries; the win64 toolchain is made on first use)"
+step "build the FMUs (target/fmu/*.fmu: linux64 and win64 binaries, the test models too; the win64 toolchain is made on first use)"
 cargo run --release --quiet -p packaging -- build
 
 step "cargo test (workspace)"

@@ -697,6 +697,20 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
     );
     for f in registry {
         let (m, id) = (f.module, f.table.model_identifier);
+        let has = |c: Causality| f.table.variables.iter().any(|v| v.causality == c);
+        for (group, causality) in [
+            ("Outputs", Causality::Output),
+            ("Calculated", Causality::CalculatedParameter),
+        ] {
+            if has(causality) {
+                writeln!(
+                    s,
+                    "// Its {group} are handed out only while finite.\n\
+                     crate::finite::finite_values!({m}::{group});\n"
+                )
+                .unwrap();
+            }
+        }
         writeln!(
             s,
             "/// `{id}`: the generated bindings of its table.\n\
@@ -706,6 +720,9 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
              /// The table the bindings were generated from.\n    \
              pub const TABLE: model_description::table::ModelTable =\n        \
              model_description::models::{m}::TABLE;\n}}\n\n\
+             // Its parameters as the adapters handle them (set with their own rules, saved\n\
+             // and loaded in table order).\n\
+             crate::table_params::table_params!({m}::Params, {m}::TABLE);\n\n\
              // The registered adapter of `{id}` exists and is a model of the FMI layer.\n\
              const _: &fmi2::export::ModelInfo =\n    \
              <crate::fmu::{m}::{id} as fmi2::export::Model>::INFO;\n"
@@ -713,6 +730,22 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
         .unwrap();
     }
     let variants: Vec<&str> = registry.iter().map(|f| f.table.model_identifier).collect();
+    let arms = |item: &str| -> String {
+        registry
+            .iter()
+            .map(|f| {
+                let (amp, name) = match item.strip_prefix('&') {
+                    Some(n) => ("&", n),
+                    None => ("", item),
+                };
+                format!(
+                    "            RegisteredFmu::{} => {amp}{}::{name},",
+                    f.table.model_identifier, f.module
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     writeln!(
         s,
         "/// The registered FMUs, one variant per FMU named by its model identifier, in registry \
@@ -727,7 +760,13 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
          &model_description::models::REGISTRY[self as usize]\n    }}\n\n    \
          /// Its model identifier.\n    \
          pub fn identifier(self) -> &'static str {{\n        \
-         self.entry().table.model_identifier\n    }}\n}}\n",
+         self.entry().table.model_identifier\n    }}\n\n    \
+         /// The GUID of its model description.\n    \
+         pub fn guid(self) -> &'static str {{\n        match self {{\n{}\n        }}\n    }}\n\n    \
+         /// Its `modelDescription.xml`.\n    \
+         pub fn model_description_xml(self) -> &'static str {{\n        match self {{\n{}\n        }}\n    }}\n\n    \
+         /// The value reference of each of its variables, in table order.\n    \
+         pub fn variable_vrs(self) -> &'static [u32] {{\n        match self {{\n{}\n        }}\n    }}\n}}\n",
         variants
             .iter()
             .map(|v| format!("    /// `{v}`.\n    {v},"))
@@ -738,7 +777,10 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
             .iter()
             .map(|v| format!("RegisteredFmu::{v}"))
             .collect::<Vec<_>>()
-            .join(", ")
+            .join(", "),
+        arms("GUID"),
+        arms("MODEL_DESCRIPTION_XML"),
+        arms("&VARIABLE_VRS"),
     )
     .unwrap();
     let checks: Vec<String> = registry

@@ -109,31 +109,42 @@ pub fn binaries(
     ))
 }
 
-/// `build`: every registered FMU compiled, checked, documented (with a default run through the
-/// importer) and packaged, then the rover's SSPs, then `<target>/fmu/registry.txt` (the model
-/// identifiers, one per line, registry order: the Python tests' list of FMUs).
+/// `build`: every registered FMU of the product (and the test models if asked) compiled,
+/// checked, documented (with a default run through the importer) and packaged, then the
+/// rover's SSPs, then `<target>/fmu/registry.txt` (the model identifiers of the FMUs built, one
+/// per line, registry order: the Python tests' list of FMUs). A test model not asked for is
+/// removed from `<target>/fmu`, so that the folder holds what the listing says.
 pub fn build(paths: &Paths, opts: BuildOptions) -> Result<Built, String> {
-    let crates: Vec<&str> = RegisteredFmu::ALL
-        .iter()
-        .map(|f| f.entry().library_crate)
-        .collect();
+    let (wanted, skipped): (Vec<RegisteredFmu>, Vec<RegisteredFmu>) = RegisteredFmu::ALL
+        .into_iter()
+        .partition(|f| opts.test_models || !f.entry().test_only);
+    let crates: Vec<&str> = wanted.iter().map(|f| f.entry().library_crate).collect();
     let win = win64::build_dlls(&paths.workspace, &paths.target, &crates, opts.win64)?;
     let mut fmus = Vec::new();
-    for fmu in RegisteredFmu::ALL {
+    for fmu in wanted {
         let (so, bins) = binaries(paths, opts.kind, win.as_ref(), fmu.entry().library_crate)?;
-        let archive = match fmu {
-            RegisteredFmu::LunarRoverQuarterCar => quarter_car_fmu::package(paths, &so, &bins)?,
-            RegisteredFmu::RoadProfile => {
-                component_fmu::package(paths, &so, &bins, &road_fmu::component())?
-            }
-            RegisteredFmu::LunarRoverCorner => {
-                component_fmu::package(paths, &so, &bins, &corner_fmu::component())?
-            }
-            RegisteredFmu::LunarRoverChassis => {
-                component_fmu::package(paths, &so, &bins, &chassis_fmu::component())?
-            }
+        // The FMUs with documentation of their own; any other gets the page the generic
+        // component makes from its table.
+        let component = match fmu {
+            RegisteredFmu::LunarRoverQuarterCar => None,
+            RegisteredFmu::RoadProfile => Some(road_fmu::component()),
+            RegisteredFmu::LunarRoverCorner => Some(corner_fmu::component()),
+            RegisteredFmu::LunarRoverChassis => Some(chassis_fmu::component()),
+            #[allow(unreachable_patterns)]
+            other => Some(component_fmu::Component::generic(other)),
+        };
+        let archive = match component {
+            None => quarter_car_fmu::package(paths, &so, &bins)?,
+            Some(c) => component_fmu::package(paths, &so, &bins, &c)?,
         };
         fmus.push((fmu, archive));
+    }
+    for fmu in skipped {
+        let stale = paths.fmu_of(fmu.identifier());
+        if stale.exists() {
+            std::fs::remove_file(&stale)
+                .map_err(|e| format!("cannot remove {}: {e}", stale.display()))?;
+        }
     }
     let built = Built { fmus };
     rover_system::build(
@@ -142,9 +153,10 @@ pub fn build(paths: &Paths, opts: BuildOptions) -> Result<Built, String> {
         built.fmu(RegisteredFmu::LunarRoverCorner),
     )?;
     let listing = paths.target.join("fmu").join("registry.txt");
-    let text: String = RegisteredFmu::ALL
+    let text: String = built
+        .fmus
         .iter()
-        .map(|f| format!("{}\n", f.identifier()))
+        .map(|(f, _)| format!("{}\n", f.identifier()))
         .collect();
     std::fs::write(&listing, text)
         .map_err(|e| format!("cannot write {}: {e}", listing.display()))?;

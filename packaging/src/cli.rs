@@ -23,7 +23,13 @@ pub struct BuildOptions {
     pub kind: portable::BuildKind,
     /// Whether the Windows binaries are built.
     pub win64: win64::Win64Mode,
+    /// Whether the registry's test models are built too (for the test suites; not the product).
+    pub test_models: bool,
 }
+
+/// The environment variable that asks `build` for the registry's test models too: `1` (yes) or
+/// `0` (no, as when unset).
+pub const TEST_MODELS_ENV: &str = "LUNAR_FMU_TEST_MODELS";
 
 impl BuildOptions {
     /// From the `--host-glibc` and `--host-only` flags and the environment.
@@ -31,11 +37,21 @@ impl BuildOptions {
         Ok(BuildOptions {
             kind: portable::kind_from_env(host_glibc)?,
             win64: win64::mode_from_env(host_only)?,
+            test_models: test_models_from(std::env::var(TEST_MODELS_ENV).ok().as_deref())?,
         })
     }
 }
 
-pub const USAGE: &str = "usage: packaging [build] [--host-glibc] [--host-only]
+/// Whether the value of [`TEST_MODELS_ENV`] asks for the test models (strictly `1` or `0`).
+fn test_models_from(value: Option<&str>) -> Result<bool, String> {
+    match value {
+        None | Some("" | "0") => Ok(false),
+        Some("1") => Ok(true),
+        Some(other) => Err(format!("{TEST_MODELS_ENV}={other:?} (allowed: 1 or 0)")),
+    }
+}
+
+pub const USAGE: &str = "usage: packaging [build] [--host-glibc] [--host-only] [--test-models]
        packaging run [--stop SECONDS] [--step SECONDS] [--out DIR] [--set name=value]... [--host-glibc] [--host-only]
        packaging rover [--stop SECONDS] [--out DIR] [--host-glibc] [--host-only]
        packaging reference FMU OUT
@@ -51,7 +67,9 @@ build  build the release libraries portable to glibc 2.17 (cargo-zigbuild and zi
        the Linux binary with plain cargo against the host's glibc instead (quick, not
        portable); --host-only (or LUNAR_FMU_WIN64=off) builds no win64 binaries;
        LUNAR_FMU_WIN64=require makes a win64 toolchain that cannot be made an error (by
-       default the build says which step failed and packages linux64 alone)
+       default the build says which step failed and packages linux64 alone); --test-models
+       (or LUNAR_FMU_TEST_MODELS=1) also builds the registry's test models (SpringDamper), for
+       the test suites, and <target>/fmu/registry.txt then lists them
 run    build, unzip the FMU, run it through the FMI 2.0 importer (DefaultExperiment unless
        --stop/--step), write DIR/default_run.csv and DIR/default_run.svg (DIR = <workspace>/out)
        and print the ride summary; --set takes any Real/Integer/Enumeration parameter or input
@@ -97,21 +115,24 @@ pub fn parse_run(mut args: impl Iterator<Item = String>) -> Result<RunOptions, S
     Ok(o)
 }
 
-/// The flags of `build`: `--host-glibc` and `--host-only`, each at most once.
+/// The flags of `build`: `--host-glibc`, `--host-only` and `--test-models`, each at most once.
 pub fn parse_build(args: impl Iterator<Item = String>) -> Result<BuildOptions, String> {
-    let (mut host_glibc, mut host_only) = (false, false);
+    let (mut host_glibc, mut host_only, mut test_models) = (false, false, false);
     for a in args {
         match a.as_str() {
             "--host-glibc" if !host_glibc => host_glibc = true,
             "--host-only" if !host_only => host_only = true,
+            "--test-models" if !test_models => test_models = true,
             other => {
                 return Err(format!(
-                    "build takes only --host-glibc and --host-only, got {other:?}\n{USAGE}"
+                    "build takes only --host-glibc, --host-only and --test-models, got {other:?}\n{USAGE}"
                 ));
             }
         }
     }
-    BuildOptions::from_env(host_glibc, host_only)
+    let mut o = BuildOptions::from_env(host_glibc, host_only)?;
+    o.test_models |= test_models;
+    Ok(o)
 }
 
 #[cfg(test)]
@@ -150,5 +171,25 @@ mod tests {
         assert!(parse_run(["--stop"].iter().map(|s| s.to_string())).is_err());
         assert!(parse_run(["--bogus"].iter().map(|s| s.to_string())).is_err());
         assert!(parse_run(["--stop", "x"].iter().map(|s| s.to_string())).is_err());
+    }
+
+    #[test]
+    fn the_test_models_are_asked_for_strictly() {
+        assert_eq!(test_models_from(None), Ok(false));
+        assert_eq!(test_models_from(Some("0")), Ok(false));
+        assert_eq!(test_models_from(Some("1")), Ok(true));
+        assert!(
+            test_models_from(Some("yes"))
+                .unwrap_err()
+                .contains("allowed: 1 or 0")
+        );
+        assert!(
+            parse_build(
+                ["--test-models", "--test-models"]
+                    .iter()
+                    .map(|s| s.to_string())
+            )
+            .is_err()
+        );
     }
 }

@@ -7,6 +7,7 @@
 use crate::sim::{self, Channel};
 use crate::vars::Setting;
 use crate::{Paths, doc, fmu_zip, report, svg};
+use lunar_rover::model_description::RegisteredFmu;
 use model_description::table::ModelTable;
 use std::path::{Path, PathBuf};
 
@@ -47,7 +48,62 @@ fn default_experiment(table: &ModelTable) -> sim::Experiment {
     }
 }
 
+/// `text` for the rest of the program's life (the generic component's texts are made once per
+/// build and live in `&'static` fields).
+fn leak(text: String) -> &'static str {
+    Box::leak(text.into_boxed_str())
+}
+
 impl Component {
+    /// The component of a registered FMU without documentation of its own, from its table: the
+    /// DefaultExperiment with the start values, every Real output recorded and plotted in a
+    /// panel of its own (in its unit), the last value of each summarised, and a page that says
+    /// what the table says of the model.
+    pub fn generic(fmu: RegisteredFmu) -> Component {
+        let table = fmu.entry().table;
+        let vrs = fmu.variable_vrs();
+        let outputs: Vec<(&'static str, u32, &'static str, &'static str)> = table
+            .variables
+            .iter()
+            .zip(vrs)
+            .filter(|(v, _)| {
+                v.causality == model_description::table::Causality::Output
+                    && v.base.kind() == model_description::table::BaseKind::Real
+            })
+            .map(|(v, vr)| (v.name, *vr, v.unit.unwrap_or("1"), v.description))
+            .collect();
+        let recorded: Vec<(&'static str, u32)> = outputs.iter().map(|o| (o.0, o.1)).collect();
+        let panels: Vec<PanelSpec> = outputs
+            .iter()
+            .map(|(name, _, unit, description)| {
+                let line: &'static [(&'static str, &'static str, f64)] =
+                    Box::leak(Box::new([(*name, *description, 1.0)]));
+                (leak(format!("{name}, {unit}")), line)
+            })
+            .collect();
+        let summary: Vec<(&'static str, u32, &'static str)> =
+            outputs.iter().map(|o| (o.0, o.1, o.2)).collect();
+        Component {
+            table,
+            guid: fmu.guid(),
+            xml: fmu.model_description_xml(),
+            doc: doc::DocModel {
+                table,
+                guid: fmu.guid(),
+                about: leak(format!(
+                    "<h2>What it is</h2>\n<p>{}.</p>\n",
+                    crate::svg::xml_escape(table.description)
+                )),
+                closing: "",
+            },
+            settings: Vec::new(),
+            recorded: recorded.leak(),
+            panels: panels.leak(),
+            summary: summary.leak(),
+            run_title: "DefaultExperiment with default parameters",
+        }
+    }
+
     /// Checks the component against its table: every recorded, plotted and summarised name an
     /// output with that value reference and unit, every setting a parameter or input.
     pub fn check(&self) -> Result<(), String> {

@@ -10,3 +10,4 @@ pub mod quarter_car;
 pub mod road_profile;
 pub mod rover_chassis;
 pub mod rover_corner;
+pub mod spring_damper;

@@ -10,7 +10,7 @@ use crate::input_derivatives::InputDerivatives;
 use crate::jacobian::{Known, Output, Unknown, input_index};
 use crate::model_description::quarter_car::{RealInput, RealOutput};
 use crate::model_description::{self as md, Causality};
-use crate::outputs::Outputs;
+use crate::outputs::Readout;
 use crate::params::{Inputs, Params};
 use crate::simulation::{N_EVENT_INDICATORS, NOMINALS, Simulation};
 use fmi2::export::codec::{ByteReader, ByteWriter};
@@ -73,7 +73,7 @@ impl LunarRoverQuarterCar {
 
     /// The outputs now: the run's, or those of a simulation built from the current values.
     #[inline]
-    fn outputs(&mut self) -> Result<&Outputs, String> {
+    fn outputs(&mut self) -> Result<&Readout, String> {
         match &mut self.phase {
             Phase::Running(sim) => {
                 // Under Model Exchange the time or states may have been set since.
@@ -99,7 +99,7 @@ impl LunarRoverQuarterCar {
         inputs: Inputs,
         start: f64,
         preview: &'a mut Option<Box<CheckedSimulation>>,
-    ) -> Result<&'a Outputs, String> {
+    ) -> Result<&'a Readout, String> {
         Ok(Self::preview(params, inputs, start, preview)?.outputs())
     }
 

@@ -1,4 +1,4 @@
-//! Tests of a corner on its own (`corner_run`) and of its FMI model (`corner_model`).
+//! Tests of a corner on its own (`corner_run`) and of its FMI model (`crate::fmu::rover_corner`).
 
 use super::corner::{Corner, RIGHT_SEED_OFFSET, Track};
 use super::corner_run::{CornerInputs, CornerRun};

@@ -5,7 +5,7 @@ use super::Simulation;
 use crate::contact::{Contact, ContactForce};
 use crate::dynamics;
 use crate::jacobian::{self, Jacobian, NU, NotProvided, OutputDerivatives};
-use crate::outputs::{Calculated, DynamicOutputs, Outputs};
+use crate::outputs::{Calculated, Outputs, Readout};
 use crate::terramechanics::LoadLaw;
 
 impl Simulation {
@@ -15,15 +15,15 @@ impl Simulation {
     }
 
     /// Every output and calculated parameter at the current time.
-    pub fn outputs(&self) -> Outputs {
-        Outputs {
+    pub fn outputs(&self) -> Readout {
+        Readout {
             dynamic: self.dynamic_outputs(),
             calculated: self.calculated_outputs(),
         }
     }
 
     /// The outputs that change with the state.
-    pub fn dynamic_outputs(&self) -> DynamicOutputs {
+    pub fn dynamic_outputs(&self) -> Outputs {
         let x = &self.xs[self.cur & 1];
         let now = &self.now.instant;
         let elapsed = self.t - self.grid.t0;
@@ -40,7 +40,7 @@ impl Simulation {
         let fz_mean = mean(dynamics::I_FZ);
         let fz_var = (mean(dynamics::I_FZ2) - fz_mean * fz_mean).max(0.0);
         let (drawbar_pull, torque) = self.wong_reece_traction();
-        DynamicOutputs {
+        Outputs {
             y1: x[dynamics::Y1],
             y2: x[dynamics::Y2],
             v1: x[dynamics::V1],

@@ -1,13 +1,13 @@
 //! System-level tests of the physics core (MODEL.md sections 1, 5, 7; the speed and accuracy targets).
 
 use crate::dynamics::{self, NS};
-use crate::outputs::Outputs;
+use crate::outputs::Readout;
 use crate::params::{ContactModel, Inputs, Params, RoadMethod};
 use crate::road::RoadClass;
 use crate::simulation::Simulation;
 use crate::terramechanics::LoadLaw;
 
-fn run(p: &Params, duration: f64, dt: f64) -> (Simulation, Vec<(f64, Outputs)>) {
+fn run(p: &Params, duration: f64, dt: f64) -> (Simulation, Vec<(f64, Readout)>) {
     let mut sim = Simulation::new(p).expect("valid scenario");
     let n = (duration / dt).round() as usize;
     let mut out = Vec::with_capacity(n);
@@ -19,7 +19,7 @@ fn run(p: &Params, duration: f64, dt: f64) -> (Simulation, Vec<(f64, Outputs)>) 
     (sim, out)
 }
 
-fn get(o: &Outputs, name: &str) -> f64 {
+fn get(o: &Readout, name: &str) -> f64 {
     o.get(name).unwrap_or_else(|| panic!("no output {name}"))
 }
 
@@ -524,7 +524,7 @@ fn a_refused_advance_leaves_the_simulation_exactly_as_it_was() {
     // wrap the running-RMS ring and trim the soil's node window): an advance refused after it
     // completed (by its acceptance check) must leave a simulation that continues bit for bit
     // like one that never tried.
-    let bits = |o: &Outputs| o.bits();
+    let bits = |o: &Readout| o.bits();
     for cm in ContactModel::ALL {
         for rm in RoadMethod::ALL {
             let p = Params {

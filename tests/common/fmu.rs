@@ -250,11 +250,20 @@ pub fn chassis_dir() -> &'static Path {
     &workspace_fmu(ROVER_CHASSIS).dir
 }
 
-/// Runs `cargo run --release -p packaging` in the crate root with the `CARGO` of this test run.
+/// Runs `cargo run --release -p packaging -- build --test-models` in the crate root with the
+/// `CARGO` of this test run: every FMU of the registry, its test models included.
 fn build_fmu() -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     let out = Command::new(&cargo)
-        .args(["run", "--release", "-p", "packaging"])
+        .args([
+            "run",
+            "--release",
+            "-p",
+            "packaging",
+            "--",
+            "build",
+            "--test-models",
+        ])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .map_err(|e| format!("cannot run {cargo}: {e}"))?;

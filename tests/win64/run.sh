@@ -21,6 +21,8 @@ toolchain=packaging/toolchain/win64/toolchain.sh
 step() { printf '\n--- win64: %s\n' "$*"; }
 
 export LUNAR_FMU_WIN64=require
+# The generic suites run over the registry's test models too (as tests/common/fmu.rs builds them).
+export LUNAR_FMU_TEST_MODELS=1
 step "packaging the FMUs with linux64 and win64 binaries"
 cargo run --release --quiet -p packaging -- build | grep -E '^(fmu|ssp): ' || true
 test -s "$target/fmu/LunarRoverQuarterCar.fmu"
@@ -34,7 +36,7 @@ cargo test --release --quiet --test fmu_platforms
 
 step "2. the Windows build of the suites, under Wine"
 bash "$toolchain" cargo test --release --quiet -p fmi2 -p fmi2_importer --lib
-bash "$toolchain" cargo test --release --quiet -p lunar_rover --lib -- fmi::panic_tests
+bash "$toolchain" cargo test --release --quiet -p lunar_rover --lib -- fmu::panic_tests
 LUNAR_PLATFORM_REQUIRE_OTHER=1 bash "$toolchain" cargo test --release --quiet \
     --test fmu_platforms --test fmu_misuse_models --test fmu_lifecycle --test fmu_misuse \
     --test fmu_golden --test fmu_model_exchange --test fmu_state_integrity --test fmu_declared_ranges

@@ -6,6 +6,7 @@ pub mod road_profile;
 pub mod rover_chassis;
 pub mod rover_corner;
 pub mod shared;
+pub mod spring_damper;
 pub mod wheel;
 
 use crate::table::ModelTable;
@@ -22,30 +23,43 @@ pub struct Fmu {
     /// The crate of its shared library, `packaging/fmus/<module>` (a `cdylib` that exports the
     /// adapter with `fmi2::export_fmi2!`).
     pub library_crate: &'static str,
+    /// A model of the test suites, no part of the product: packaging builds it only when
+    /// asked for the test models, and the generic suites run over it like over the others.
+    pub test_only: bool,
 }
 
-/// The FMUs of the workspace, the quarter car first: adding an FMU is its table, its physics,
-/// its adapter, its library crate and one line here.
+/// The FMUs of the workspace, the quarter car first, the test-only models last: adding an FMU
+/// is its table, its physics, its adapter, its library crate and one entry here.
 pub const REGISTRY: &[Fmu] = &[
     Fmu {
         module: "quarter_car",
         table: &quarter_car::TABLE,
         library_crate: "lunar_rover_quarter_car",
+        test_only: false,
     },
     Fmu {
         module: "road_profile",
         table: &road_profile::TABLE,
         library_crate: "lunar_rover_road_profile",
+        test_only: false,
     },
     Fmu {
         module: "rover_corner",
         table: &rover_corner::TABLE,
         library_crate: "lunar_rover_rover_corner",
+        test_only: false,
     },
     Fmu {
         module: "rover_chassis",
         table: &rover_chassis::TABLE,
         library_crate: "lunar_rover_rover_chassis",
+        test_only: false,
+    },
+    Fmu {
+        module: "spring_damper",
+        table: &spring_damper::TABLE,
+        library_crate: "lunar_fmu_test_spring_damper",
+        test_only: true,
     },
 ];
 
@@ -76,6 +90,10 @@ mod tests {
             );
         }
         assert_eq!(fmu("NoSuchModel").map(|f| f.module), None);
+        // The product's FMUs first, then the test models.
+        let first_test = REGISTRY.iter().position(|f| f.test_only);
+        assert!(first_test.is_some_and(|i| REGISTRY[i..].iter().all(|f| f.test_only)));
+        assert_eq!(REGISTRY[0].module, "quarter_car");
     }
 
     #[test]

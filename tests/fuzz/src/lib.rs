@@ -43,7 +43,7 @@ pub struct Record {
 #[derive(Default)]
 struct Log(RefCell<Vec<Record>>);
 
-/// The message a caught panic logs (see `src/fmi/exports.rs`): never acceptable.
+/// The message a caught panic logs (see `src/fmi2/src/export/functions/mod.rs`): never acceptable.
 const PANIC_MARK: &str = "panic was caught";
 
 unsafe fn text(p: *const c_char) -> String {
