@@ -597,7 +597,7 @@ fn check_events(label: &str, settings: &[(&str, Value)]) {
     let (start, stop, step, _) = model().default_experiment();
     let mut sim = MeSim::start("events", settings, start, Some(stop), ME_H, Method::Rk4)
         .unwrap_or_else(|e| panic!("{label}: {e}"));
-    sim.watch = vec!["in_contact", "z"];
+    sim.watch_names(&["in_contact", "z"]);
     let n = ((stop - start) / step).round() as usize;
     let mut contact_me = vec![read(&sim.inst, &["in_contact"])[0]];
     let mut times = vec![start];
@@ -1928,7 +1928,7 @@ fn no_fmi2ok_with_a_non_finite_derivative_indicator_or_output() {
                 let mut inst = {
                     let mut s = MeSim::start("nf", &[contact(c)], 0.0, None, ME_H, Method::Rk4)?;
                     s.advance_to(T_CT)?;
-                    s.inst
+                    s.master.inst
                 };
                 let s = inst.set_continuous_states(&x);
                 let _ = inst.take_logs();

@@ -11,7 +11,8 @@
 //! - [`logcap`]: a logger of our own for raw `fmi2Instantiate` calls (NULL names, wrong GUIDs).
 //! - [`run`]: lifecycle helpers (instantiate, initialise, step, traces of named outputs).
 //! - [`reference`]: the physics core driven with the same communication steps.
-//! - [`me`]: the Model Exchange layout (from `<Derivatives>`) and a small ME master.
+//! - [`me`]: the Model Exchange layout (from `<Derivatives>`) and `MeSim`, the importer's ME
+//!   master (`fmi2_importer::me_master`) over the quarter car.
 //! - `misuse/` (not a module here: the two misuse catalogues include it with `#[path]`): the
 //!   machinery of the misuse catalogue and its model-independent case builders.
 

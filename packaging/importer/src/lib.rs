@@ -9,6 +9,9 @@
 //!   symbol), and the Model Exchange functions where the binary has them (`Option` fields).
 //! - [`master`] runs a system of FMUs (`model_description::system`) with the fixed-step
 //!   Jacobi master of ecos and fmpy.
+//! - [`me_master`] integrates one Model Exchange instance ([`me_master::MeMaster`]: RK4 or
+//!   Euler at a fixed step, state events located by bisection, the event iteration): the
+//!   master of packaging's documentation run and of the Model Exchange tests.
 //! - [`Instance`] owns one FMU instance, its callbacks and its [`LogSink`], and wraps each
 //!   function in a safe method returning [`Status`] (functions without results) or
 //!   `Result<T, Status>` (functions with results: `Ok` for `fmi2OK` and `fmi2Warning`,
@@ -39,6 +42,7 @@ mod instance;
 mod library;
 mod logger;
 pub mod master;
+pub mod me_master;
 mod status;
 mod uri;
 
