@@ -89,7 +89,7 @@ pub fn fmu_entries(
 /// [`write_zip`], then reads the archive's entry names back: they must be `entries`, in order.
 pub fn write_zip_checked(path: &Path, entries: &[Entry]) -> Result<(), String> {
     write_zip(path, entries)?;
-    let written = crate::unpack::entry_names(path)?;
+    let written = fmi2_importer::archive::entry_names(path)?;
     let expected: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
     if written != expected {
         return Err(format!(
@@ -187,7 +187,7 @@ mod tests {
             "<html></html>".into(),
         );
         write_zip(&path, &entries).expect("write");
-        let names = crate::unpack::entry_names(&path).expect("names");
+        let names = fmi2_importer::archive::entry_names(&path).expect("names");
         assert_eq!(
             names,
             vec![
@@ -199,7 +199,7 @@ mod tests {
         );
 
         let out = dir.join("x");
-        crate::unpack::unzip(&path, &out).expect("unzip");
+        fmi2_importer::archive::unzip(&path, &out).expect("unzip");
         assert_eq!(
             std::fs::read(out.join("binaries/linux64/M.so")).expect("so"),
             elf

@@ -33,7 +33,6 @@ mod rover_system;
 mod run_job;
 mod sim;
 mod svg;
-mod unpack;
 mod vars;
 mod win64;
 
@@ -52,25 +51,10 @@ struct Paths {
 
 impl Paths {
     fn discover() -> Result<Paths, String> {
-        let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let workspace = manifest
-            .parent()
-            .ok_or_else(|| format!("{} has no parent directory", manifest.display()))?
-            .to_path_buf();
-        let target = match std::env::var_os("CARGO_TARGET_DIR") {
-            Some(t) if !t.is_empty() => {
-                let t = PathBuf::from(t);
-                if t.is_absolute() {
-                    t
-                } else {
-                    std::env::current_dir()
-                        .map_err(|e| format!("no current directory: {e}"))?
-                        .join(t)
-                }
-            }
-            _ => workspace.join("target"),
-        };
-        Ok(Paths { workspace, target })
+        Ok(Paths {
+            workspace: fmi2_importer::workspace::root(),
+            target: fmi2_importer::workspace::target_dir(),
+        })
     }
 
     /// Where `build` writes the FMU of model `identifier`.

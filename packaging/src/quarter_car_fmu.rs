@@ -2,7 +2,8 @@
 //! Co-Simulation and Model Exchange, the cross-check reference on each platform, the archive and
 //! the cross-check tree) and the `reference` command.
 
-use crate::{Paths, crosscheck, doc, fmu_zip, me_sim, report, sim, svg, unpack, vars, win64};
+use crate::{Paths, crosscheck, doc, fmu_zip, me_sim, report, sim, svg, vars, win64};
+use fmi2_importer::archive;
 use lunar_rover::model_description as md;
 use std::path::{Path, PathBuf};
 
@@ -294,7 +295,7 @@ fn reference_run(
 pub fn reference_cmd(fmu: &Path, out: &Path) -> Result<(), String> {
     let tmp = TempDir(std::env::temp_dir().join(format!("lunar_rover_ref_{}", std::process::id())));
     let _ = std::fs::remove_dir_all(&tmp.0);
-    unpack::unzip(fmu, &tmp.0)?;
+    archive::unzip(fmu, &tmp.0)?;
     let (platform, file) = platform_binary(md::MODEL_IDENTIFIER);
     let so = tmp.0.join("binaries").join(platform).join(file);
     let lib = fmi2_importer::FmuLibrary::load(&so)?;

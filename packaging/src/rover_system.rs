@@ -5,8 +5,9 @@
 //! reports their agreement as the communication step shrinks, the speed of both, a CSV and a
 //! plot.
 
-use crate::{Paths, fmu_zip, svg, unpack};
+use crate::{Paths, fmu_zip, svg};
 use fmi2_importer::FmuLibrary;
+use fmi2_importer::archive;
 use fmi2_importer::master::{LoadedFmu, Master};
 use lunar_rover::rover::body::{PITCH, ROLL};
 use lunar_rover::rover::system::{
@@ -37,7 +38,7 @@ pub fn ssp_path(paths: &Paths, stem: &str) -> PathBuf {
 
 /// The model description inside the FMU at `fmu`.
 pub fn description_of(fmu: &Path) -> Result<FmiModelDescription, String> {
-    let xml = unpack::read_entry(fmu, "modelDescription.xml")?;
+    let xml = archive::read_entry(fmu, "modelDescription.xml")?;
     let xml = String::from_utf8(xml).map_err(|e| format!("{}: {e}", fmu.display()))?;
     FmiModelDescription::from_xml(&xml).map_err(|e| format!("{}: {e}", fmu.display()))
 }
@@ -139,7 +140,7 @@ pub fn unpack_fmu(identifier: &'static str, fmu: &Path, dir: &Path) -> Result<Un
         std::fs::remove_dir_all(&dest)
             .map_err(|e| format!("cannot remove {}: {e}", dest.display()))?;
     }
-    unpack::unzip(fmu, &dest)?;
+    archive::unzip(fmu, &dest)?;
     let so = dest
         .join("binaries")
         .join("linux64")

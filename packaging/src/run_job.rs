@@ -6,7 +6,8 @@ use crate::cli::{BuildOptions, RunOptions, USAGE};
 use crate::quarter_car_fmu::{
     TempDir, channels, default_experiment, platform_binary, summary_vrs, unit_of,
 };
-use crate::{Paths, build_fmus, report, rover_system, sim, svg, unpack, vars};
+use crate::{Paths, build_fmus, report, rover_system, sim, svg, vars};
+use fmi2_importer::archive;
 use lunar_rover::model_description::RegisteredFmu;
 use model_description::schema::FmiModelDescription;
 
@@ -41,7 +42,7 @@ pub fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     )?;
     let tmp = TempDir(std::env::temp_dir().join(format!("lunar_rover_fmu_{}", std::process::id())));
     let _ = std::fs::remove_dir_all(&tmp.0);
-    unpack::unzip(built.fmu(RegisteredFmu::LunarRoverQuarterCar), &tmp.0)?;
+    archive::unzip(built.fmu(RegisteredFmu::LunarRoverQuarterCar), &tmp.0)?;
 
     // As an importer: everything from the unzipped archive.
     let md_path = tmp.0.join("modelDescription.xml");

@@ -5,22 +5,15 @@
 #[allow(dead_code)]
 mod pe;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
+
+use fmi2_importer::workspace::target_dir;
 
 /// Whether the build must have made the win64 binaries (tests/run_all.sh sets
 /// `LUNAR_FMU_WIN64=require`; a local `--host-only` or toolchain-less build has none).
 fn win64_required() -> bool {
     std::env::var("LUNAR_FMU_WIN64").as_deref() == Ok("require")
-}
-
-fn target_dir() -> PathBuf {
-    match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(t) if !t.is_empty() => PathBuf::from(t),
-        _ => Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("..")
-            .join("target"),
-    }
 }
 
 /// Runs `packaging run --stop 2 --set road_class=D --out DIR` (DIR unique per `tag`), returns DIR.

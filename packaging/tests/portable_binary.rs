@@ -11,25 +11,13 @@ mod elf;
 mod portable;
 
 use lunar_rover::model_description::MODEL_IDENTIFIER as ID;
-use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn target_dir() -> PathBuf {
-    match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(t) if !t.is_empty() => PathBuf::from(t),
-        _ => Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("..")
-            .join("target"),
-    }
-}
+use fmi2_importer::workspace::target_dir;
 
 fn entry(fmu: &Path, name: &str) -> Vec<u8> {
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).expect("open fmu")).expect("zip");
-    let mut e = zip.by_name(name).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let mut v = Vec::new();
-    e.read_to_end(&mut v).expect("read entry");
-    v
+    fmi2_importer::archive::read_entry(fmu, name).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Every `GLIBC_x.y[.z]` version `objdump -T` lists for the file at `so`.

@@ -10,6 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::{Mutex, OnceLock};
 
+use fmi2_importer::archive::unzip;
+/// The importer's archive readers, under the names the tests use.
+#[allow(unused_imports)]
+pub use fmi2_importer::archive::{entry_names as zip_entry_names, read_entry as zip_entry};
+use fmi2_importer::workspace::target_dir;
 use fmi2_importer::{FmuLibrary, Instance};
 use lunar_rover::model_description::MODEL_IDENTIFIER;
 
@@ -190,17 +195,10 @@ fn quarter_car() -> &'static WorkspaceFmu {
     workspace_fmu(MODEL_IDENTIFIER)
 }
 
-/// The folder of the packaged `.fmu` files: [`FMU_ARCHIVES_ENV`], else `<target>/fmu`.
+/// The folder of the packaged `.fmu` files: [`FMU_ARCHIVES_ENV`], else `<target>/fmu` (the
+/// target directory of `fmi2_importer::workspace::target_dir`, where packaging writes them).
 pub fn archive_dir() -> PathBuf {
     std::env::var_os(FMU_ARCHIVES_ENV).map_or_else(|| target_dir().join("fmu"), PathBuf::from)
-}
-
-/// The cargo target directory (parent of `CARGO_TARGET_TMPDIR`).
-pub fn target_dir() -> PathBuf {
-    let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
-    tmp.parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| tmp.to_path_buf())
 }
 
 /// Path of the packaged `.fmu` (built on first use).
@@ -268,60 +266,4 @@ fn build_fmu() -> Result<(), String> {
             String::from_utf8_lossy(&out.stderr)
         ))
     }
-}
-
-/// Extracts every entry of `archive` below `dest`, refusing entries that escape it.
-pub fn unzip(archive: &Path, dest: &Path) -> Result<(), String> {
-    let file =
-        std::fs::File::open(archive).map_err(|e| format!("open {}: {e}", archive.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not a ZIP: {e}", archive.display()))?;
-    for i in 0..zip.len() {
-        let mut entry = zip.by_index(i).map_err(|e| format!("entry {i}: {e}"))?;
-        let rel = entry
-            .enclosed_name()
-            .ok_or_else(|| format!("entry {i} ({:?}) escapes the directory", entry.name().ok()))?;
-        let out = dest.join(rel);
-        if entry.is_dir() {
-            std::fs::create_dir_all(&out).map_err(|e| format!("mkdir {}: {e}", out.display()))?;
-            continue;
-        }
-        if let Some(parent) = out.parent() {
-            std::fs::create_dir_all(parent)
-                .map_err(|e| format!("mkdir {}: {e}", parent.display()))?;
-        }
-        let mut f =
-            std::fs::File::create(&out).map_err(|e| format!("create {}: {e}", out.display()))?;
-        std::io::copy(&mut entry, &mut f).map_err(|e| format!("extract {}: {e}", out.display()))?;
-    }
-    Ok(())
-}
-
-/// The entry names of `archive`, in archive order.
-pub fn zip_entry_names(archive: &Path) -> Result<Vec<String>, String> {
-    let file =
-        std::fs::File::open(archive).map_err(|e| format!("open {}: {e}", archive.display()))?;
-    let zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not a ZIP: {e}", archive.display()))?;
-    zip.file_names()
-        .map(|n| {
-            n.map(|n| n.into_owned())
-                .map_err(|e| format!("entry name: {e}"))
-        })
-        .collect()
-}
-
-/// The bytes of entry `name` of `archive`.
-pub fn zip_entry(archive: &Path, name: &str) -> Result<Vec<u8>, String> {
-    use std::io::Read as _;
-    let file =
-        std::fs::File::open(archive).map_err(|e| format!("open {}: {e}", archive.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not a ZIP: {e}", archive.display()))?;
-    let mut entry = zip.by_name(name).map_err(|e| format!("{name}: {e}"))?;
-    let mut bytes = Vec::new();
-    entry
-        .read_to_end(&mut bytes)
-        .map_err(|e| format!("read {name}: {e}"))?;
-    Ok(bytes)
 }

@@ -12,6 +12,8 @@
 //! - [`me_master`] integrates one Model Exchange instance ([`me_master::MeMaster`]: RK4 or
 //!   Euler at a fixed step, state events located by bisection, the event iteration): the
 //!   master of packaging's documentation run and of the Model Exchange tests.
+//! - [`archive`] unpacks an FMU (ZIP, zip-slip safe) and reads its entries; [`workspace`] says
+//!   where this workspace's build puts its FMUs (the cargo target directory).
 //! - [`Instance`] owns one FMU instance, its callbacks and its [`LogSink`], and wraps each
 //!   function in a safe method returning [`Status`] (functions without results) or
 //!   `Result<T, Status>` (functions with results: `Ok` for `fmi2OK` and `fmi2Warning`,
@@ -38,6 +40,7 @@
 
 pub use fmi2;
 
+pub mod archive;
 mod instance;
 mod library;
 mod logger;
@@ -45,6 +48,7 @@ pub mod master;
 pub mod me_master;
 mod status;
 mod uri;
+pub mod workspace;
 
 pub use instance::{EventInfo, FmuState, Instance, InstantiateError, StepCompletion};
 pub use library::{Fmi2Functions, FmuLibrary};
