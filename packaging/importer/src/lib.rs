@@ -9,6 +9,11 @@
 //!   symbol), and the Model Exchange functions where the binary has them (`Option` fields).
 //! - [`master`] runs a system of FMUs (`model_description::system`) with the fixed-step
 //!   Jacobi master of ecos and fmpy.
+//! - [`me_master`] integrates one Model Exchange instance ([`me_master::MeMaster`]: RK4 or
+//!   Euler at a fixed step, state events located by bisection, the event iteration): the
+//!   master of packaging's documentation run and of the Model Exchange tests.
+//! - [`archive`] unpacks an FMU (ZIP, zip-slip safe) and reads its entries; [`workspace`] says
+//!   where this workspace's build puts its FMUs (the cargo target directory).
 //! - [`Instance`] owns one FMU instance, its callbacks and its [`LogSink`], and wraps each
 //!   function in a safe method returning [`Status`] (functions without results) or
 //!   `Result<T, Status>` (functions with results: `Ok` for `fmi2OK` and `fmi2Warning`,
@@ -35,12 +40,15 @@
 
 pub use fmi2;
 
+pub mod archive;
 mod instance;
 mod library;
 mod logger;
 pub mod master;
+pub mod me_master;
 mod status;
 mod uri;
+pub mod workspace;
 
 pub use instance::{EventInfo, FmuState, Instance, InstantiateError, StepCompletion};
 pub use library::{Fmi2Functions, FmuLibrary};
