@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# A long fuzzing campaign of the C ABI with the proptest suites of tests/fmu_fuzz.rs, with fresh
-# seeds (not part of CI, which runs the fixed seeds and one seed derived from the commit).
+# A long fuzzing campaign of the C ABI with the proptest suites of tests/quarter_car_fuzz.rs, with
+# fresh seeds (not part of CI, which runs the fixed seeds and one seed derived from the commit).
 #
 #   bash tests/fuzz_campaign.sh                      # 10^6 cases per property, 2 jobs, fresh seeds
 #   bash tests/fuzz_campaign.sh --cases 5000000 --jobs 4
@@ -43,7 +43,7 @@ esac
 
 echo "building the FMU and the fuzz suite (release)"
 cargo run --release --quiet -p packaging -- build >/dev/null
-cargo test --release --no-run --quiet --test fmu_fuzz
+cargo test --release --no-run --quiet --test quarter_car_fuzz
 
 out="target/fuzz-campaign/$(date -u +%Y%m%dT%H%M%SZ)"
 mkdir -p "$out"
@@ -54,11 +54,11 @@ pids=()
 for n in $(seq 1 "$jobs"); do
     s="${seed:-$(fresh_seed)}"
     echo "job $n: seed $s, $share cases per property; reproduce with"
-    echo "    PROPTEST_RNG_SEED=$s PROPTEST_CASES=$share cargo test --release --test fmu_fuzz -- ${filter[*]}"
+    echo "    PROPTEST_RNG_SEED=$s PROPTEST_CASES=$share cargo test --release --test quarter_car_fuzz -- ${filter[*]}"
     (
         start=$(date +%s)
         if PROPTEST_RNG_SEED="$s" PROPTEST_CASES="$share" \
-            cargo test --release --quiet --test fmu_fuzz -- --test-threads 1 "${filter[@]}" \
+            cargo test --release --quiet --test quarter_car_fuzz -- --test-threads 1 "${filter[@]}" \
             >"$out/job-$n.log" 2>&1; then
             echo "job $n (seed $s): passed in $(( $(date +%s) - start )) s"
         else

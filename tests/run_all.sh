@@ -37,15 +37,15 @@ else
     fuzz_seed=917
     echo "not a git checkout: fuzz seed $fuzz_seed, $fuzz_cases cases per property; reproduce with"
 fi
-echo "    PROPTEST_RNG_SEED=$fuzz_seed PROPTEST_CASES=$fuzz_cases cargo test --release --test fmu_fuzz"
+echo "    PROPTEST_RNG_SEED=$fuzz_seed PROPTEST_CASES=$fuzz_cases cargo test --release --test quarter_car_fuzz"
 PROPTEST_RNG_SEED="$fuzz_seed" PROPTEST_CASES="$fuzz_cases" \
-    cargo test --release --quiet --test fmu_fuzz -- \
+    cargo test --release --quiet --test quarter_car_fuzz -- \
     deserialize_never_crashes_and_accepts_only_usable_buffers \
     random_call_sequences_never_crash_and_keep_outputs_finite \
     random_model_exchange_sequences_never_crash_and_keep_values_finite
-echo "    PROPTEST_RNG_SEED=$fuzz_seed PROPTEST_CASES=$((fuzz_cases / 5)) cargo test --release --test fmu_fuzz_models"
+echo "    PROPTEST_RNG_SEED=$fuzz_seed PROPTEST_CASES=$((fuzz_cases / 5)) cargo test --release --test every_fmu_fuzz"
 PROPTEST_RNG_SEED="$fuzz_seed" PROPTEST_CASES="$((fuzz_cases / 5))" \
-    cargo test --release --quiet --test fmu_fuzz_models
+    cargo test --release --quiet --test every_fmu_fuzz
 
 step "benchmark smoke run (2 s per case: it runs and every case completes; figures unchecked)"
 bench_out="$(cargo run --release --quiet --bin bench -- --duration 2 --reference-duration 2 --repeat 1)"

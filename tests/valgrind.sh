@@ -4,23 +4,23 @@
 #   bash tests/valgrind.sh            # from anywhere; exits non-zero on any error or leak
 #   VALGRIND_FUZZ_CASES=0 bash tests/valgrind.sh   # skip the fuzz part
 #
-# 1. Builds the test binaries of tests/fmu_state_integrity.rs, tests/fmu_fuzz.rs,
-#    tests/fmu_model_exchange.rs and tests/fmu_misuse_models.rs (`cargo test --release
+# 1. Builds the test binaries of tests/quarter_car_state_integrity.rs, tests/quarter_car_fuzz.rs,
+#    tests/quarter_car_model_exchange.rs and tests/every_fmu_misuse.rs (`cargo test --release
 #    --no-run`, paths parsed from cargo's JSON messages).
 # 2. Runs `valgrind_lifecycle` once natively: that builds and unpacks the FMU and checks the
 #    test itself passes.
 # 3. Runs `valgrind_lifecycle` under memcheck (instantiate, setup, init, 2000 doSteps,
 #    get/set FMU state, serialise/deserialise, reset, free; soil and soil_hysteretic) with the
 #    FMU unpacked in step 2 (LUNAR_TEST_FMU_DIR, so nothing is rebuilt under valgrind).
-# 4. Runs `<fmu>::lifecycle_under_valgrind` of tests/fmu_misuse_models.rs for every FMU of
+# 4. Runs `<fmu>::lifecycle_under_valgrind` of tests/every_fmu_misuse.rs for every FMU of
 #    the workspace (WORKSPACE_FMUS, tests/common/fmu.rs: a new FMU is picked up by its name),
 #    natively once to unpack the FMUs, then under memcheck: instantiate, every parameter and
 #    input set, setup, init, doSteps, get/set/serialise/deserialise FMU state, reset, a state
 #    restored into the reset instance, terminate, free.
-# 5. Runs Model Exchange cases of tests/fmu_model_exchange.rs under memcheck (NULL arrays and
-#    wrong sizes, event-iteration misuse, FMU-state round trips in continuous time, the
+# 5. Runs Model Exchange cases of tests/quarter_car_model_exchange.rs under memcheck (NULL arrays
+#    and wrong sizes, event-iteration misuse, FMU-state round trips in continuous time, the
 #    non-finite guarantee).
-# 6. Runs both fuzz properties of tests/fmu_fuzz.rs under memcheck with a few cases
+# 6. Runs both fuzz properties of tests/quarter_car_fuzz.rs under memcheck with a few cases
 #    (VALGRIND_FUZZ_CASES, default 12; the properties may fail on FMU bugs they find: only
 #    valgrind's verdict counts here, the test suite reports the property failures).
 #
@@ -41,8 +41,8 @@ if ! command -v valgrind >/dev/null 2>&1; then
 fi
 valgrind --version
 
-json="$(cargo test --release --test fmu_state_integrity --test fmu_fuzz --test fmu_model_exchange \
-    --test fmu_misuse_models --no-run --message-format=json)"
+json="$(cargo test --release --test quarter_car_state_integrity --test quarter_car_fuzz \
+    --test quarter_car_model_exchange --test every_fmu_misuse --no-run --message-format=json)"
 exe_of() {
     # The "executable" of the compiler-artifact message of test target $1.
     python3 -c '
@@ -58,10 +58,10 @@ for line in sys.stdin:
         print(m["executable"])
 ' "$1" <<<"$json" | tail -n 1
 }
-lifecycle_exe="$(exe_of fmu_state_integrity)"
-fuzz_exe="$(exe_of fmu_fuzz)"
-me_exe="$(exe_of fmu_model_exchange)"
-models_exe="$(exe_of fmu_misuse_models)"
+lifecycle_exe="$(exe_of quarter_car_state_integrity)"
+fuzz_exe="$(exe_of quarter_car_fuzz)"
+me_exe="$(exe_of quarter_car_model_exchange)"
+models_exe="$(exe_of every_fmu_misuse)"
 for e in "$lifecycle_exe" "$fuzz_exe" "$me_exe" "$models_exe"; do
     if [[ -z "$e" || ! -x "$e" ]]; then
         echo "valgrind.sh: cannot find a test executable in cargo's output" >&2
@@ -125,7 +125,7 @@ if [[ "$fuzz_cases" -gt 0 ]]; then
         echo "valgrind.sh: the fuzz run ended with status $rc (crash?)" >&2
         exit 1
     elif [[ $rc -eq 101 ]]; then
-        echo "valgrind.sh: note: a fuzz property failed (an FMU bug, see cargo test --test fmu_fuzz); memcheck is clean"
+        echo "valgrind.sh: note: a fuzz property failed (an FMU bug, see cargo test --test quarter_car_fuzz); memcheck is clean"
     fi
 fi
 echo "valgrind.sh: memcheck clean"

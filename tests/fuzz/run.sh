@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Coverage-guided fuzzing of the C ABI with libFuzzer (cargo-fuzz), on a nightly toolchain.
-# Optional: CI never runs it (CI runs the proptest suites of tests/fmu_fuzz.rs).
+# Optional: CI never runs it (CI runs the proptest suites of tests/quarter_car_fuzz.rs).
 #
 #   bash tests/fuzz/run.sh                          # both targets, 10 minutes each
 #   bash tests/fuzz/run.sh --time 3600 call_sequence
@@ -13,7 +13,7 @@
 # inputs in target/fuzz/<target>. A crash (a violated oracle, a panic, a sanitizer report) is
 # written to tests/fuzz/artifacts/<target>/ and printed with the command that replays it; the
 # script then exits non-zero. Every finding must become a named regression test in
-# tests/fmu_fuzz.rs. With --merge, the inputs that add coverage are merged (minimised) into
+# tests/quarter_car_fuzz.rs. With --merge, the inputs that add coverage are merged (minimised) into
 # the committed corpus.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"

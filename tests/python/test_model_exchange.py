@@ -4,8 +4,8 @@ many lift-offs; the events are located (the same flights as CS); the refused con
 at initialisation.
 
 Co-Simulation reference: the same FMU with h_max = 1e-4 s. Its own accuracy, measured by halving
-h_max (max difference over the 1 ms grid relative to peak-to-peak; tests/fmu_model_exchange.rs,
-AGREEMENT_FACTOR): soil 3e-11 in y1 (converged to rounding), rigid wheel 4e-5 in y1 (its hard
+h_max (max difference over the 1 ms grid relative to peak-to-peak;
+tests/quarter_car_model_exchange.rs, AGREEMENT_FACTOR): soil 3e-11 in y1 (converged to rounding), rigid wheel 4e-5 in y1 (its hard
 impacts converge slowly). The 1e-4 bound of the issue is asserted on the point soil with every
 load law; the rigid wheel's CVode run is bounded by 1e-3 (ten times the issue's bound, well
 above the rigid CS refinement) and reported.
@@ -147,8 +147,8 @@ def test_cvode_locates_every_flight(simulate, cs_runs, label):
     ({"road_method": ROAD_METHOD["time_filter"]}, "time_filter"),
 ])
 def test_refused_configurations_fail_at_initialisation(simulate, values, why):
-    """The refusal (with its message, checked in tests/fmu_model_exchange.rs) is fmi2Error from
-    fmi2ExitInitializationMode; Co-Simulation runs the same configuration."""
+    """The refusal (with its message, checked in tests/quarter_car_model_exchange.rs) is fmi2Error
+    from fmi2ExitInitializationMode; Co-Simulation runs the same configuration."""
     with pytest.raises(FMICallException) as e:
         _me(simulate, "CVode", values, stop_time=0.01)
     assert (e.value.function, e.value.status) == ("fmi2ExitInitializationMode", 3), f"{why}: {e.value}"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Windows binaries of every FMU, run under Wine (tests/run_all.sh calls this; alone it works
 # too). Builds the FMUs with both platforms (LUNAR_FMU_WIN64=require), then:
-#  1. the cross-platform record on Linux (tests/fmu_platforms.rs: DefaultExperiments, 60 s of
+#  1. the cross-platform record on Linux (tests/every_fmu_platforms.rs: DefaultExperiments, 60 s of
 #     each contact model, FMU states saved at mid-run);
 #  2. cross-compiled for x86_64-pc-windows-gnu with Debian's Rust in the win64 root, run under
 #     Wine as the cargo runner: the unit tests of the FMI layer (URIs) and of the importer, a
@@ -30,15 +30,16 @@ export LUNAR_PLATFORM_DIR="$target/platforms"
 rm -rf "$LUNAR_PLATFORM_DIR"
 
 step "1. the cross-platform record on linux64"
-cargo test --release --quiet --test fmu_platforms
+cargo test --release --quiet --test every_fmu_platforms
 
 step "2. the Windows build of the suites, under Wine"
 bash "$toolchain" cargo test --release --quiet -p fmi2 -p fmi2_importer --lib
 bash "$toolchain" cargo test --release --quiet -p lunar_rover --lib -- fmi::panic_tests
 LUNAR_PLATFORM_REQUIRE_OTHER=1 bash "$toolchain" cargo test --release --quiet \
-    --test fmu_platforms --test fmu_misuse_models --test fmu_lifecycle --test fmu_misuse \
-    --test fmu_golden --test fmu_model_exchange --test fmu_state_integrity --test fmu_declared_ranges
+    --test every_fmu_platforms --test every_fmu_misuse --test every_fmu_declared_ranges \
+    --test quarter_car_lifecycle --test quarter_car_misuse --test quarter_car_golden \
+    --test quarter_car_model_exchange --test quarter_car_state_integrity
 
 step "3. the cross-platform record on linux64 again, against win64's"
-LUNAR_PLATFORM_REQUIRE_OTHER=1 cargo test --release --quiet --test fmu_platforms -- --nocapture 2>&1 |
+LUNAR_PLATFORM_REQUIRE_OTHER=1 cargo test --release --quiet --test every_fmu_platforms -- --nocapture 2>&1 |
     grep -E 'record lines|test result|panicked|against' || { echo "the linux64 comparison failed" >&2; exit 1; }

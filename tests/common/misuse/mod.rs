@@ -1,5 +1,5 @@
-//! The machinery of the misuse catalogues (`tests/fmu_misuse.rs`, the quarter car's, and
-//! `tests/fmu_misuse_models.rs`, every workspace FMU's): a [`Case`] names the FMI function, the
+//! The machinery of the misuse catalogues (`tests/quarter_car_misuse.rs`, the quarter car's, and
+//! `tests/every_fmu_misuse.rs`, every workspace FMU's): a [`Case`] names the FMI function, the
 //! state the instance is brought into, the arguments, the expected status, what the single
 //! error log line must say, and what must still work afterwards; [`run_case`] runs one on a
 //! [`WorkspaceFmu`], [`run_all`] a category. The case builders that need nothing but the model

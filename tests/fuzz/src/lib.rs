@@ -1,7 +1,7 @@
 //! The harness of the coverage-guided fuzz targets: an FMU instance driven through the exported C
 //! functions of `lunar_rover` (linked in, so that libFuzzer sees the coverage of the whole
 //! FMI layer and physics core), a real variadic logger that records every message, and the
-//! oracles of the proptest suite (`tests/fmu_fuzz.rs`). A violated oracle panics, which libFuzzer reports as a crash with the
+//! oracles of the proptest suite (`tests/quarter_car_fuzz.rs`). A violated oracle panics, which libFuzzer reports as a crash with the
 //! input that caused it.
 //!
 //! The oracles, after every call:

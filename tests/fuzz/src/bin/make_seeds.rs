@@ -2,7 +2,7 @@
 //! and road method after 0.3 s with a 50 ms running-RMS window, and states in initialisation
 //! mode and terminated), each as
 //! the whole buffer (first byte even) and as a payload to seal (first byte odd), and a few
-//! call sequences (the regressions of `tests/fmu_fuzz.rs` among them).
+//! call sequences (the regressions of `tests/quarter_car_fuzz.rs` among them).
 //!
 //! `cargo +nightly run --release --bin make_seeds -- <corpus dir>` (tests/fuzz/run.sh does it).
 

@@ -3,7 +3,7 @@
 //! values outside the declared ranges, NaN and infinities; step by any step size; read every
 //! variable; get, set, serialise, deserialise and corrupt FMU states; reset) never crash the
 //! process, a refused call is logged, and every value returned with fmi2OK is finite. The
-//! quarter car's own, deeper properties are in `tests/fmu_fuzz.rs`.
+//! quarter car's own, deeper properties are in `tests/quarter_car_fuzz.rs`.
 //!
 //! `PROPTEST_CASES` sets the number of sequences per FMU (default 64), `PROPTEST_RNG_SEED` the
 //! seed (default fixed).

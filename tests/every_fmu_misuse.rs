@@ -20,7 +20,7 @@
 //! `target/tmp/misuse_models_catalogue.txt`.
 //!
 //! The quarter car's own cases (its physics ranges, its capabilities, values far outside its
-//! bounds) stay in `tests/fmu_misuse.rs`.
+//! bounds) stay in `tests/quarter_car_misuse.rs`.
 
 mod common;
 #[path = "common/misuse/mod.rs"]

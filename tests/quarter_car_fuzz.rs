@@ -18,7 +18,7 @@
 //! verdict). A long run, with a seed of its own:
 //!
 //! ```text
-//! PROPTEST_CASES=100000 PROPTEST_RNG_SEED=$RANDOM cargo test --release --test fmu_fuzz -- --nocapture
+//! PROPTEST_CASES=100000 PROPTEST_RNG_SEED=$RANDOM cargo test --release --test quarter_car_fuzz -- --nocapture
 //! ```
 //!
 //! A failing case is shrunk and printed (nothing is persisted to disk); `FUZZ_TRACE=1` prints

@@ -25,7 +25,7 @@
 
 //!
 //! The machinery and the case builders that need nothing but the model description are
-//! shared with `tests/fmu_misuse_models.rs` (which runs them over every workspace FMU):
+//! shared with `tests/every_fmu_misuse.rs` (which runs them over every workspace FMU):
 //! `tests/common/misuse/`. The quarter car's own cases are here: the declared capabilities
 //! ("unsupported"), its physics ranges ("range") and values far outside its declared bounds
 //! ("bounds").

@@ -6,7 +6,7 @@
 //! all those bits and the values themselves (as bits) at t = 1, 2, ..., 10 s, so that a
 //! mismatch names the first output and time that differ. A refactoring must leave this test
 //! passing; a deliberate change of the numbers regenerates the file with
-//! `LUNAR_GOLDEN_WRITE=1 cargo test --release --test fmu_golden` and says why in its commit.
+//! `LUNAR_GOLDEN_WRITE=1 cargo test --release --test quarter_car_golden` and says why in its commit.
 
 mod common;
 
@@ -119,7 +119,7 @@ fn render(names: &[String], results: &[(String, u64, Vec<Vec<u64>>)]) -> String 
     let mut s = String::new();
     writeln!(
         s,
-        "# golden outputs of tests/fmu_golden.rs; columns: {}",
+        "# golden outputs of tests/quarter_car_golden.rs; columns: {}",
         names.join(" ")
     )
     .unwrap();
