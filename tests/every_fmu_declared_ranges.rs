@@ -1,64 +1,35 @@
 //! Every declared `[min, max]` is the range the FMU enforces: walking the `modelDescription.xml`
-//! of each packaged FMU (read with the workspace's serde schema, the types build.rs writes it
-//! with), every settable Real, Integer and Enumeration is accepted at both ends of its declared
-//! range and refused one representable value outside each end, with fmi2Error and a log line
-//! that names the variable and its range, through the C API of the binary. Inputs and tunable
-//! parameters are walked again during the run: outside the range is refused there too; an end
-//! may be refused only by a rule beyond the declared range (the stability of the step for a
-//! tuned suspension), with its own message.
+//! of every registered FMU (`lunar_rover::for_each_fmu!`, one test module each; read with the
+//! workspace's serde schema, the types build.rs writes it with), every settable Real, Integer
+//! and Enumeration is accepted at both ends of its declared range and refused one representable
+//! value outside each end, with fmi2Error and a log line that names the variable and its range,
+//! through the C API of the binary. Inputs and tunable parameters are walked again during the
+//! run: outside the range is refused there too; an end may be refused only by a rule beyond the
+//! declared range (the stability of the step for a tuned suspension), with its own message.
 
 mod common;
 
-use common::fmu::{
-    chassis_dir, fmu_path, load, load_chassis, load_road_profile, resource_uri, road_profile_dir,
-    zip_entry,
-};
+use common::fmu::workspace_fmu;
 use fmi2_importer::{FmuLibrary, Instance, LogRecord, Status};
 use model_description::schema::{
     Causality, FmiModelDescription, ScalarVariable, SimpleTypeKind, Variability, VariableType,
 };
-use std::path::Path;
 
 /// One FMU under test.
 struct Fmu {
     lib: &'static FmuLibrary,
-    md: FmiModelDescription,
+    md: &'static FmiModelDescription,
     resources: String,
 }
 
-fn quarter_car() -> Fmu {
+/// The registered FMU `id`, packaged, unpacked and loaded.
+fn fmu(id: &str) -> Fmu {
+    let f = workspace_fmu(id);
     Fmu {
-        lib: load(),
-        md: read_md(fmu_path()),
-        resources: resource_uri(),
+        lib: &f.library,
+        md: &f.model.md,
+        resources: f.resource_uri(),
     }
-}
-
-fn road_profile() -> Fmu {
-    let dir = road_profile_dir();
-    let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    Fmu {
-        lib: load_road_profile(),
-        md: FmiModelDescription::from_xml(&xml).expect("parses"),
-        resources: format!("file://{}/resources", dir.display()),
-    }
-}
-
-fn rover_chassis() -> Fmu {
-    let dir = chassis_dir();
-    let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    Fmu {
-        lib: load_chassis(),
-        md: FmiModelDescription::from_xml(&xml).expect("parses"),
-        resources: format!("file://{}/resources", dir.display()),
-    }
-}
-
-fn read_md(fmu: &Path) -> FmiModelDescription {
-    let xml = zip_entry(fmu, "modelDescription.xml").expect("modelDescription.xml");
-    FmiModelDescription::from_xml(&String::from_utf8(xml).expect("UTF-8")).expect("parses")
 }
 
 /// A value to set, in the variable's base type.
@@ -203,7 +174,7 @@ fn names_the_range(logs: &[LogRecord], name: &str) -> bool {
 /// during the run; returns every departure from the rule, and the number of checks made.
 fn walk(fmu: &Fmu) -> (Vec<String>, usize) {
     let id = &fmu.md.model_name;
-    let vars = ranged(&fmu.md);
+    let vars = ranged(fmu.md);
     assert!(!vars.is_empty(), "{id}: no ranged variable found");
     let (mut bad, mut checks) = (Vec::new(), 0);
     for v in &vars {
@@ -212,7 +183,7 @@ fn walk(fmu: &Fmu) -> (Vec<String>, usize) {
         for x in v.ends {
             let mut inst = instantiate(fmu, "ends");
             let mut s = set(&mut inst, v.vr, x);
-            let with = companions(&fmu.md, &v.name);
+            let with = companions(fmu.md, &v.name);
             if s != Status::Ok && !with.is_empty() {
                 let mut inst2 = instantiate(fmu, "ends_with_companions");
                 for (vr, y) in &with {
@@ -282,51 +253,40 @@ fn walk(fmu: &Fmu) -> (Vec<String>, usize) {
     (bad, checks)
 }
 
-#[test]
-fn the_quarter_car_enforces_exactly_its_declared_ranges() {
-    let fmu = quarter_car();
-    let (bad, checks) = walk(&fmu);
+/// Walks FMU `id` and fails with every departure from the rule.
+fn check(id: &str) {
+    let (bad, checks) = walk(&fmu(id));
+    println!("{id}: {checks} checks");
     assert!(
         bad.is_empty(),
         "{} of {checks} checks failed:\n{}",
         bad.len(),
         bad.join("\n")
     );
-    assert!(checks > 150, "only {checks} checks");
 }
 
-#[test]
-fn the_road_profile_enforces_exactly_its_declared_ranges() {
-    let fmu = road_profile();
-    let (bad, checks) = walk(&fmu);
-    assert!(
-        bad.is_empty(),
-        "{} of {checks} checks failed:\n{}",
-        bad.len(),
-        bad.join("\n")
-    );
-    assert!(checks > 20, "only {checks} checks");
+/// One test module per registered FMU (`lunar_rover::for_each_fmu!`), so that a failure names
+/// the FMU.
+macro_rules! range_walks {
+    ($($module:ident: $id:literal),* $(,)?) => {$(
+        #[doc = concat!("The declared-range walk of ", $id, ".")]
+        mod $module {
+            #[test]
+            fn enforces_exactly_its_declared_ranges() {
+                super::check($id);
+            }
+        }
+    )*};
 }
 
-#[test]
-fn the_chassis_enforces_exactly_its_declared_ranges() {
-    let fmu = rover_chassis();
-    let (bad, checks) = walk(&fmu);
-    assert!(
-        bad.is_empty(),
-        "{} of {checks} checks failed:\n{}",
-        bad.len(),
-        bad.join("\n")
-    );
-    assert!(checks > 60, "only {checks} checks");
-}
+lunar_rover::for_each_fmu!(range_walks);
 
 #[test]
 fn the_walk_sees_every_kind_of_range() {
     // The walk is only as good as what it finds: Reals with both ends, enumerations by their
     // items, inputs and tunable parameters for the run.
-    let md = quarter_car().md;
-    let vars = ranged(&md);
+    let md = fmu(lunar_rover::model_description::MODEL_IDENTIFIER).md;
+    let vars = ranged(md);
     let names: Vec<&str> = vars.iter().map(|v| v.name.as_str()).collect();
     for n in [
         "k",

@@ -1,5 +1,5 @@
-//! The same numbers on Linux and Windows: every FMU's DefaultExperiment (the corner and the
-//! chassis driven through their inputs) and 60 s of each of the quarter car's contact models,
+//! The same numbers on Linux and Windows: every registered FMU's DefaultExperiment (the corner
+//! and the chassis driven through their inputs) and 60 s of each of the quarter car's contact models,
 //! recorded bit for bit, and FMU states that one platform's binary saves and the other's
 //! restores.
 //!
@@ -19,9 +19,10 @@
 
 mod common;
 
-use common::fmu::{PLATFORM, WorkspaceFmu, workspace_fmu};
+use common::fmu::{PLATFORM, WORKSPACE_FMUS, WorkspaceFmu, workspace_fmu};
 use common::model::{Base, Var};
 use fmi2_importer::{Instance, Status};
+use lunar_rover::model_description::MODEL_IDENTIFIER;
 use model_description::schema::Causality;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -68,25 +69,33 @@ const CHASSIS_SIGNALS: &[Signal] = &[
     ("F_RR", 150.0, 6.0, 0.5),
 ];
 
+/// The signals that drive FMU `id`'s inputs in its DefaultExperiment (none: their start values).
+fn signals_of(id: &str) -> &'static [Signal] {
+    match id {
+        "LunarRoverCorner" => CORNER_SIGNALS,
+        "LunarRoverChassis" => CHASSIS_SIGNALS,
+        _ => &[],
+    }
+}
+
+/// The DefaultExperiment of every registered FMU (`WORKSPACE_FMUS`), then the quarter car's
+/// contact models over 60 s.
 fn cases() -> Vec<Case> {
-    let default = |id: &'static str, signals: &'static [Signal]| Case {
-        name: format!("{id}/default"),
-        id,
-        enums: Vec::new(),
-        signals,
-        stop: None,
-        saves_state: true,
-    };
-    let mut out = vec![
-        default("LunarRoverQuarterCar", &[]),
-        default("RoadProfile", &[]),
-        default("LunarRoverCorner", CORNER_SIGNALS),
-        default("LunarRoverChassis", CHASSIS_SIGNALS),
-    ];
+    let mut out: Vec<Case> = WORKSPACE_FMUS
+        .iter()
+        .map(|&id| Case {
+            name: format!("{id}/default"),
+            id,
+            enums: Vec::new(),
+            signals: signals_of(id),
+            stop: None,
+            saves_state: true,
+        })
+        .collect();
     for model in ["rigid", "soil", "soil_hysteretic"] {
         out.push(Case {
-            name: format!("LunarRoverQuarterCar/{model}-60s"),
-            id: "LunarRoverQuarterCar",
+            name: format!("{MODEL_IDENTIFIER}/{model}-60s"),
+            id: MODEL_IDENTIFIER,
             enums: vec![("contact_model", model)],
             signals: &[],
             stop: Some(60.0),

@@ -31,9 +31,9 @@ use common::model::{Base, model, vr};
 use common::run::{
     Inst, Trace, Value, default_experiment, enum_value, errors, instantiate, read, set,
 };
-use common::{fmu::load_road_profile, fmu::road_profile_dir, load};
+use common::load;
 use fmi2::{FMI2_FALSE, FMI2_TRUE, fmi2Boolean, fmi2EventInfo};
-use fmi2_importer::{Instance, Status};
+use fmi2_importer::Status;
 use model_description::schema::Causality;
 
 // ---------------------------------------------------------------------------------------------
@@ -154,26 +154,6 @@ fn an_me_instance_initialises_and_reports_its_states_nominals_and_indicators() {
         sim.z[0]
     );
     assert_eq!(sim.z[0], z, "indicator 0 is the penetration z (soil)");
-}
-
-#[test]
-fn road_profile_loads_without_model_exchange_and_refuses_it() {
-    let lib = load_road_profile();
-    println!(
-        "RoadProfile: ME functions missing from the binary: {:?}",
-        lib.missing_model_exchange_functions()
-    );
-    let uri = format!("file://{}/resources", road_profile_dir().display());
-    let guid = lunar_rover::model_description::road_profile::GUID;
-    let r = Instance::instantiate_model_exchange(lib, "road_me", guid, &uri, false, false);
-    assert!(r.is_err(), "RoadProfile accepted fmi2ModelExchange");
-    // The CS instance still works.
-    let mut cs = Instance::instantiate(lib, "road_cs", guid, &uri, false, false)
-        .unwrap_or_else(|e| panic!("RoadProfile CS: {e}"));
-    assert_eq!(cs.setup_experiment(None, 0.0, None), Status::Ok);
-    assert_eq!(cs.enter_initialization_mode(), Status::Ok);
-    assert_eq!(cs.exit_initialization_mode(), Status::Ok);
-    assert_eq!(cs.do_step(0.0, 1e-3, true), Status::Ok);
 }
 
 // ---------------------------------------------------------------------------------------------

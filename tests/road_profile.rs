@@ -1,8 +1,8 @@
 //! `RoadProfile.fmu`, the workspace's second FMU, through the importer on its packaged binary:
 //! its road is the quarter car's road, its distance is exact, `x_offset` moves the wheel along
 //! the same road, the generic FMI layer enforces its own table (ranges, variabilities, GUID,
-//! states), and it drives a quarter car whose `road_method` is external as a master couples
-//! them.
+//! states), it drives a quarter car whose `road_method` is external as a master couples
+//! them, and it refuses Model Exchange (its binary loads without the ME functions).
 
 mod common;
 
@@ -249,4 +249,23 @@ fn it_drives_a_quarter_car_as_a_master_couples_them() {
     // staircase), so its ride differs from the one on its own road (MODEL.md 3: the soil's
     // damping sees the road rate); here only that it runs, on the road it is given.
     assert!(sq_coupled > 0.0 && sq_own > 0.0);
+}
+
+#[test]
+fn road_profile_loads_without_model_exchange_and_refuses_it() {
+    let lib = load_road_profile();
+    println!(
+        "RoadProfile: ME functions missing from the binary: {:?}",
+        lib.missing_model_exchange_functions()
+    );
+    let (uri, guid) = (resources(), GUID);
+    let r = Instance::instantiate_model_exchange(lib, "road_me", guid, &uri, false, false);
+    assert!(r.is_err(), "RoadProfile accepted fmi2ModelExchange");
+    // The CS instance still works.
+    let mut cs = Instance::instantiate(lib, "road_cs", guid, &uri, false, false)
+        .unwrap_or_else(|e| panic!("RoadProfile CS: {e}"));
+    assert_eq!(cs.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(cs.enter_initialization_mode(), Status::Ok);
+    assert_eq!(cs.exit_initialization_mode(), Status::Ok);
+    assert_eq!(cs.do_step(0.0, 1e-3, true), Status::Ok);
 }
