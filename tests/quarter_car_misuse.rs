@@ -39,6 +39,7 @@ use std::fmt::Write as _;
 use common::fmu::{WorkspaceFmu, workspace_fmu};
 use common::model::{Base, model};
 use common::run::Value;
+use common::states;
 use fmi2_importer::Status;
 use lunar_rover::model_description::MODEL_IDENTIFIER;
 use misuse::calls::{forbidden_call_cases, null_argument_cases, null_component_cases, valid_call};
@@ -48,8 +49,7 @@ use misuse::lifecycle::{
 };
 use misuse::values::{after_initialization_cases, non_finite_cases, value_reference_cases};
 use misuse::{
-    ALL_STATES, After, Case, Group, Kind, M, St, cont, inst_case, run_all, staged, text, value,
-    word,
+    After, CS_STATES, Case, Group, Kind, M, St, cont, inst_case, run_all, staged, text, value, word,
 };
 use model_description::schema::{Causality, Variability};
 
@@ -65,10 +65,9 @@ fn range_case(category: &'static str, state: St, name: &str, val: Value, log: Ve
 
 /// The optional functions: fmi2CancelStep (no asynchronous steps) gives fmi2Error in every
 /// state; the declared capabilities (input derivatives, output derivatives, directional
-/// derivatives) answer fmi2OK with valid arguments in the states that allow them (the others
-/// are in "state_machine").
+/// derivatives) answer fmi2OK with valid arguments in the states the FMI 2.0 state table
+/// (`common::states`) allows them in (the others are in "state_machine").
 fn unsupported_cases() -> Vec<Case> {
-    use St::*;
     let cs = model().md.co_simulation.as_ref().expect("<CoSimulation>");
     assert!(
         cs.can_interpolate_inputs(),
@@ -88,7 +87,7 @@ fn unsupported_cases() -> Vec<Case> {
         "canRunAsynchronuously: update the catalogue"
     );
     let mut cases = Vec::new();
-    for s in ALL_STATES {
+    for s in CS_STATES {
         cases.push(inst_case(
             "unsupported",
             "fmi2CancelStep",
@@ -100,19 +99,12 @@ fn unsupported_cases() -> Vec<Case> {
             valid_call(qc(), "fmi2CancelStep", misuse::state_time(s)),
         ));
     }
-    let supported: &[(&'static str, &[St])] = &[
-        (
-            "fmi2SetRealInputDerivatives",
-            &[Instantiated, InitializationMode, StepComplete],
-        ),
-        ("fmi2GetRealOutputDerivatives", &[StepComplete, Terminated]),
-        (
-            "fmi2GetDirectionalDerivative",
-            &[InitializationMode, StepComplete, Terminated],
-        ),
-    ];
-    for &(func, states) in supported {
-        for &s in states {
+    for func in [
+        "fmi2SetRealInputDerivatives",
+        "fmi2GetRealOutputDerivatives",
+        "fmi2GetDirectionalDerivative",
+    ] {
+        for s in states::allowed_among(func, &CS_STATES) {
             cases.push(inst_case(
                 "unsupported",
                 func,

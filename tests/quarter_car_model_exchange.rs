@@ -14,10 +14,11 @@
 //! - the event indicators change sign at touchdown and lift-off and the master locates every
 //!   flight the Co-Simulation run sees;
 //! - FMU states and their serialisation round trip in ME and continue bit for bit;
-//! - the ME misuse catalogue: every ME function (and the common ones) in every reachable state,
-//!   NULL arrays, wrong sizes, non-finite states and time, time before the start, event
-//!   iteration misuse, DoStep in ME and ME functions in CS, the NULL component; and no fmi2OK
-//!   with a non-finite derivative, event indicator or output.
+//! - the ME misuse catalogue: every ME function (and the common ones) in every reachable state
+//!   (allowed or refused as the tests' one FMI 2.0 state table, `common::states`, says), NULL
+//!   arrays, wrong sizes, non-finite states and time, time before the start, event iteration
+//!   misuse, DoStep in ME and ME functions in CS, the NULL component; and no fmi2OK with a
+//!   non-finite derivative, event indicator or output.
 //!
 //! Value references and the state layout come from modelDescription.xml through
 //! `model_description::schema` (`common::me::layout`), never by hand.
@@ -26,12 +27,13 @@ mod common;
 
 use std::fmt::Write as _;
 
+use common::load;
 use common::me::{EventKind, MeSim, Method, instantiate_me, layout, ok, okv};
 use common::model::{Base, model, vr};
 use common::run::{
     Inst, Trace, Value, default_experiment, enum_value, errors, instantiate, read, set,
 };
-use common::load;
+use common::states::{self, CS_STATES, ME_STATES, St};
 use fmi2::{FMI2_FALSE, FMI2_TRUE, fmi2Boolean, fmi2EventInfo};
 use fmi2_importer::Status;
 use model_description::schema::Causality;
@@ -990,24 +992,6 @@ fn an_fmu_state_saved_in_event_mode_restores_event_mode() {
 // The ME misuse catalogue
 // ---------------------------------------------------------------------------------------------
 
-/// The ME states a test can reach (the error state: `after_an_error_*`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum St {
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-}
-
-const ALL_STATES: [St; 5] = [
-    St::Instantiated,
-    St::InitializationMode,
-    St::EventMode,
-    St::ContinuousTimeMode,
-    St::Terminated,
-];
-
 /// What the standard says of a call in a state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Rule {
@@ -1024,6 +1008,10 @@ const T_CT: f64 = 1e-4;
 
 /// Brings a fresh ME instance (default parameters) into `state`; every call must succeed.
 fn bring(state: St) -> Result<Inst, String> {
+    assert!(
+        ME_STATES.contains(&state),
+        "{state:?} is no Model Exchange state"
+    );
     let mut inst = instantiate_me("me_misuse")?;
     if state == St::Instantiated {
         return Ok(inst);
@@ -1133,6 +1121,7 @@ fn continue_from(inst: &mut Inst, state: St) -> Result<(), String> {
             ok(inst, s, "afterwards fmi2Reset")?;
             continue_from(inst, St::Instantiated)
         }
+        St::StepComplete => Err("stepComplete is no Model Exchange state".into()),
     }
 }
 
@@ -1209,61 +1198,30 @@ fn valid_call(func: &'static str, state: St) -> Call {
     }
 }
 
-/// The rules, per function, in the states of [`ALL_STATES`] (FMI 2.0 section 3.2.3 and the
-/// Reference FMUs' masks; `Either` where the two differ).
+/// The rules, per function, in the states of [`ME_STATES`], from the tests' one FMI 2.0 state
+/// table (`common::states`: `Either` where the standard and the Reference FMUs differ), with the
+/// state a legal call leads to.
 fn rules(func: &str) -> [Rule; 5] {
-    use Rule::*;
-    use St::*;
-    let i = Illegal;
+    ME_STATES.map(|state| {
+        if states::is_disputed(func, state) {
+            Rule::Either(next_state(func, state))
+        } else if states::allowed(func, state) {
+            Rule::Legal(next_state(func, state))
+        } else {
+            Rule::Illegal
+        }
+    })
+}
+
+/// The Model Exchange state a legal call of `func` in `state` leads to.
+fn next_state(func: &str, state: St) -> St {
     match func {
-        "fmi2EnterEventMode" => [i, i, Either(EventMode), Legal(EventMode), i],
-        "fmi2NewDiscreteStates" => [i, i, Legal(EventMode), i, i],
-        "fmi2EnterContinuousTimeMode" => [i, i, Legal(ContinuousTimeMode), i, i],
-        "fmi2CompletedIntegratorStep" => [i, i, i, Legal(ContinuousTimeMode), i],
-        "fmi2SetTime" => [i, i, Legal(EventMode), Legal(ContinuousTimeMode), i],
-        "fmi2SetContinuousStates" => [i, i, Either(EventMode), Legal(ContinuousTimeMode), i],
-        "fmi2GetDerivatives" | "fmi2GetEventIndicators" | "fmi2GetContinuousStates" => [
-            i,
-            Either(InitializationMode),
-            Legal(EventMode),
-            Legal(ContinuousTimeMode),
-            Either(Terminated),
-        ],
-        "fmi2GetNominalsOfContinuousStates" => [
-            Either(Instantiated),
-            Either(InitializationMode),
-            Legal(EventMode),
-            Legal(ContinuousTimeMode),
-            Either(Terminated),
-        ],
-        "fmi2SetupExperiment" => [Legal(Instantiated), i, i, i, i],
-        "fmi2EnterInitializationMode" => [Legal(InitializationMode), i, i, i, i],
-        "fmi2ExitInitializationMode" => [i, Legal(EventMode), i, i, i],
-        "fmi2Terminate" => [i, i, Legal(Terminated), Legal(Terminated), i],
-        "fmi2DoStep" => [i, i, i, i, i],
-        "fmi2GetReal" => [
-            i,
-            Legal(InitializationMode),
-            Legal(EventMode),
-            Legal(ContinuousTimeMode),
-            Legal(Terminated),
-        ],
-        "fmi2SetReal" => [
-            Legal(Instantiated),
-            Legal(InitializationMode),
-            Legal(EventMode),
-            Legal(ContinuousTimeMode),
-            i,
-        ],
-        "fmi2GetFMUstate" => [
-            Legal(Instantiated),
-            Legal(InitializationMode),
-            Legal(EventMode),
-            Legal(ContinuousTimeMode),
-            Legal(Terminated),
-        ],
-        "fmi2Reset" => [Legal(Instantiated); 5],
-        other => panic!("no rules for {other}"),
+        "fmi2EnterInitializationMode" => St::InitializationMode,
+        "fmi2ExitInitializationMode" | "fmi2EnterEventMode" => St::EventMode,
+        "fmi2EnterContinuousTimeMode" => St::ContinuousTimeMode,
+        "fmi2Terminate" => St::Terminated,
+        "fmi2Reset" => St::Instantiated,
+        _ => state,
     }
 }
 
@@ -1362,7 +1320,7 @@ fn run_table(funcs: &[&'static str]) {
     let (mut n, mut n_fail) = (0, 0);
     let mut either = String::new();
     for &func in funcs {
-        for (k, state) in ALL_STATES.into_iter().enumerate() {
+        for (k, state) in ME_STATES.into_iter().enumerate() {
             let rule = rules(func)[k];
             n += 1;
             match run_state_case(func, state, rule) {
@@ -1398,18 +1356,13 @@ fn misuse_me_functions_on_a_cs_instance() {
     // call sequence.", and the CS instance carries on.
     let mut failures = String::new();
     let mut n = 0;
-    for cs_state in [
-        "instantiated",
-        "initializationMode",
-        "stepComplete",
-        "terminated",
-    ] {
+    for cs_state in CS_STATES {
         for func in ME_FUNCTIONS {
             n += 1;
             let mut inst = instantiate("cs_me_misuse");
             let prep: Vec<Status> = match cs_state {
-                "instantiated" => vec![],
-                "initializationMode" => vec![
+                St::Instantiated => vec![],
+                St::InitializationMode => vec![
                     inst.setup_experiment(None, 0.0, None),
                     inst.enter_initialization_mode(),
                 ],
@@ -1420,7 +1373,7 @@ fn misuse_me_functions_on_a_cs_instance() {
                         inst.exit_initialization_mode(),
                         inst.do_step(0.0, 1e-3, true),
                     ];
-                    if cs_state == "terminated" {
+                    if cs_state == St::Terminated {
                         v.push(inst.terminate());
                     }
                     v
@@ -1428,7 +1381,7 @@ fn misuse_me_functions_on_a_cs_instance() {
             };
             assert!(prep.iter().all(|s| *s == Status::Ok), "{prep:?}");
             let _ = inst.take_logs();
-            let state = if cs_state == "stepComplete" {
+            let state = if cs_state == St::StepComplete {
                 St::ContinuousTimeMode
             } else {
                 St::EventMode
@@ -1442,20 +1395,20 @@ fn misuse_me_functions_on_a_cs_instance() {
             };
             // The CS instance goes on.
             let go_on = match cs_state {
-                "instantiated" => [
+                St::Instantiated => [
                     inst.setup_experiment(None, 0.0, None),
                     inst.enter_initialization_mode(),
                     inst.exit_initialization_mode(),
                     inst.do_step(0.0, 1e-3, true),
                 ]
                 .to_vec(),
-                "initializationMode" => {
+                St::InitializationMode => {
                     vec![
                         inst.exit_initialization_mode(),
                         inst.do_step(0.0, 1e-3, true),
                     ]
                 }
-                "stepComplete" => vec![inst.do_step(1e-3, 1e-3, true)],
+                St::StepComplete => vec![inst.do_step(1e-3, 1e-3, true)],
                 _ => vec![inst.reset()],
             };
             let verdict = verdict.and_then(|_| {
@@ -1469,7 +1422,7 @@ fn misuse_me_functions_on_a_cs_instance() {
                 }
             });
             if let Err(e) = verdict {
-                let _ = writeln!(failures, "- {func} on CS in {cs_state}: {e}");
+                let _ = writeln!(failures, "- {func} on CS in {cs_state:?}: {e}");
             }
         }
     }

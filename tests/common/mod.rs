@@ -12,6 +12,8 @@
 //! - [`run`]: lifecycle helpers (instantiate, initialise, step, traces of named outputs).
 //! - [`reference`]: the physics core driven with the same communication steps.
 //! - [`me`]: the Model Exchange layout (from `<Derivatives>`) and a small ME master.
+//! - [`states`]: the tests' one table of the FMI 2.0 state machine (which function in which
+//!   instance state), written from the standard.
 //! - `misuse/` (not a module here: the two misuse catalogues include it with `#[path]`): the
 //!   machinery of the misuse catalogue and its model-independent case builders.
 
@@ -23,6 +25,7 @@ pub mod me;
 pub mod model;
 pub mod reference;
 pub mod run;
+pub mod states;
 pub mod validate;
 
 #[allow(unused_imports)]

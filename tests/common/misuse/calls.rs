@@ -6,6 +6,7 @@ use std::ffi::{c_char, c_void};
 
 use super::*;
 use crate::common::model::{Base, Var};
+use crate::common::states;
 use fmi2::fmi2FMUstate;
 use fmi2_importer::Fmi2Functions;
 use model_description::schema::Variability;
@@ -186,56 +187,45 @@ pub fn valid_call(fmu: &'static WorkspaceFmu, func: &'static str, t: f64) -> Act
     }
 }
 
-/// Every function called in every reachable state the FMI2-NOTES table forbids: fmi2Error
-/// with "fmi2X: Illegal call sequence.", and the instance goes on.
+/// The functions of the "state_machine" category: every function of a Co-Simulation instance
+/// but fmi2Reset, fmi2FreeInstance, the FMU-state functions and fmi2SetDebugLogging (allowed in
+/// every state: categories of their own) and fmi2CancelStep (allowed in stepInProgress only,
+/// which a synchronous step never leaves the instance in: refused in every state, below).
+pub const STATE_MACHINE_FUNCTIONS: [&str; 21] = [
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2DoStep",
+    "fmi2Terminate",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetDirectionalDerivative",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Every function of [`STATE_MACHINE_FUNCTIONS`] called in every reachable state the FMI 2.0
+/// state table (`common::states`) forbids: fmi2Error with "fmi2X: Illegal call sequence.", and
+/// the instance goes on.
 pub fn forbidden_call_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
-    use St::*;
-    let table: &[(&'static str, &[St])] = &[
-        (
-            "fmi2SetupExperiment",
-            &[InitializationMode, StepComplete, Terminated],
-        ),
-        (
-            "fmi2EnterInitializationMode",
-            &[InitializationMode, StepComplete, Terminated],
-        ),
-        (
-            "fmi2ExitInitializationMode",
-            &[Instantiated, StepComplete, Terminated],
-        ),
-        (
-            "fmi2DoStep",
-            &[Instantiated, InitializationMode, Terminated],
-        ),
-        (
-            "fmi2Terminate",
-            &[Instantiated, InitializationMode, Terminated],
-        ),
-        ("fmi2GetReal", &[Instantiated]),
-        ("fmi2GetInteger", &[Instantiated]),
-        ("fmi2GetBoolean", &[Instantiated]),
-        ("fmi2GetString", &[Instantiated]),
-        ("fmi2SetReal", &[Terminated]),
-        ("fmi2SetInteger", &[Terminated]),
-        ("fmi2SetBoolean", &[Terminated]),
-        ("fmi2SetString", &[Terminated]),
-        ("fmi2SetRealInputDerivatives", &[Terminated]),
-        ("fmi2GetDirectionalDerivative", &[Instantiated]),
-        (
-            "fmi2GetRealOutputDerivatives",
-            &[Instantiated, InitializationMode],
-        ),
-        ("fmi2GetStatus", &[Instantiated, InitializationMode]),
-        ("fmi2GetRealStatus", &[Instantiated, InitializationMode]),
-        ("fmi2GetIntegerStatus", &[Instantiated, InitializationMode]),
-        ("fmi2GetBooleanStatus", &[Instantiated, InitializationMode]),
-        ("fmi2GetStringStatus", &[Instantiated, InitializationMode]),
-        // fmi2Reset, fmi2FreeInstance, the FMU-state functions and fmi2SetDebugLogging are
-        // allowed in every reachable state; fmi2CancelStep is in "unsupported".
-    ];
+    let table: Vec<(&'static str, Vec<St>)> = STATE_MACHINE_FUNCTIONS
+        .iter()
+        .map(|&func| (func, states::forbidden_among(func, &CS_STATES)))
+        .collect();
     let mut cases = Vec::new();
-    for &(func, states) in table {
-        for &s in states {
+    for (func, in_states) in table {
+        for s in in_states {
             cases.push(inst_case(
                 "state_machine",
                 func,
@@ -251,12 +241,14 @@ pub fn forbidden_call_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
     cases
 }
 
-/// Every function called in the reachable states the FMI2-NOTES table allows it in, with valid
-/// arguments: fmi2OK where the model description declares the capability and the model has a
-/// variable to call it with, fmi2Error with one line naming the function where it declares
-/// the capability absent (`canInterpolateInputs`, `maxOutputDerivativeOrder`,
-/// `providesDirectionalDerivative`, asynchronous steps and their status); and the instance goes
-/// on. fmi2Reset, the FMU-state functions and fmi2SetDebugLogging have categories of their own.
+/// Every function of [`STATE_MACHINE_FUNCTIONS`] called in the reachable states the FMI 2.0
+/// state table (`common::states`) allows it in, with valid arguments: fmi2OK where the model
+/// description declares the capability and the model has a variable to call it with, fmi2Error
+/// with one line naming the function where it declares the capability absent
+/// (`canInterpolateInputs`, `maxOutputDerivativeOrder`, `providesDirectionalDerivative`,
+/// asynchronous steps and their status); and the instance goes on. fmi2CancelStep is refused
+/// in every state (no asynchronous steps). fmi2Reset, the FMU-state functions and
+/// fmi2SetDebugLogging have categories of their own.
 pub fn allowed_call_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
     use St::*;
     let cs = fmu.model.md.co_simulation.as_ref().expect("<CoSimulation>");
@@ -271,103 +263,58 @@ pub fn allowed_call_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
     let derivatives = ok_if(cs.can_interpolate_inputs() && inputs);
     let output_derivatives = ok_if(cs.max_output_derivative_order() >= 1);
     let directional = ok_if(cs.provides_directional_derivative());
-    let getters = [InitializationMode, StepComplete, Terminated];
-    let mut table: Vec<(&'static str, &[St], Status, After)> = vec![
-        (
+    // (function, the states the table allows it in, expected status, what must work afterwards).
+    let row = |func: &'static str, expect: Status, after: After| {
+        (func, states::allowed_among(func, &CS_STATES), expect, after)
+    };
+    let mut table: Vec<(&'static str, Vec<St>, Status, After)> = vec![
+        row(
             "fmi2SetupExperiment",
-            &[Instantiated],
             Status::Ok,
             After::ContinueFrom(Instantiated),
         ),
-        (
+        row(
             "fmi2EnterInitializationMode",
-            &[Instantiated],
             Status::Ok,
             After::ContinueFrom(InitializationMode),
         ),
-        ("fmi2DoStep", &[StepComplete], Status::Ok, After::Terminate),
-        (
-            "fmi2Terminate",
-            &[StepComplete],
-            Status::Ok,
-            After::ContinueFrom(Terminated),
-        ),
-        ("fmi2GetReal", &getters, Status::Ok, cont()),
-        (
-            "fmi2SetRealInputDerivatives",
-            &[Instantiated, InitializationMode, StepComplete],
-            derivatives,
-            cont(),
-        ),
-        (
-            "fmi2GetRealOutputDerivatives",
-            &[StepComplete, Terminated],
-            output_derivatives,
-            cont(),
-        ),
-        (
-            "fmi2GetDirectionalDerivative",
-            &getters,
-            directional,
-            cont(),
-        ),
+        row("fmi2DoStep", Status::Ok, After::Terminate),
+        row("fmi2Terminate", Status::Ok, After::ContinueFrom(Terminated)),
+        row("fmi2GetReal", Status::Ok, cont()),
+        row("fmi2SetRealInputDerivatives", derivatives, cont()),
+        row("fmi2GetRealOutputDerivatives", output_derivatives, cont()),
+        row("fmi2GetDirectionalDerivative", directional, cont()),
         // No asynchronous steps: fmi2DoStepStatus and fmi2PendingStatus are undefined, and FMI
         // 2.0 defines no Integer status.
-        (
-            "fmi2GetStatus",
-            &[StepComplete, Terminated],
-            Status::Error,
-            cont(),
-        ),
-        (
-            "fmi2GetRealStatus",
-            &[StepComplete, Terminated],
-            Status::Ok,
-            cont(),
-        ),
-        (
-            "fmi2GetIntegerStatus",
-            &[StepComplete, Terminated],
-            Status::Error,
-            cont(),
-        ),
-        (
-            "fmi2GetBooleanStatus",
-            &[StepComplete, Terminated],
-            Status::Ok,
-            cont(),
-        ),
-        (
-            "fmi2GetStringStatus",
-            &[StepComplete, Terminated],
-            Status::Error,
-            cont(),
-        ),
-        ("fmi2CancelStep", &ALL_STATES, Status::Error, cont()),
+        row("fmi2GetStatus", Status::Error, cont()),
+        row("fmi2GetRealStatus", Status::Ok, cont()),
+        row("fmi2GetIntegerStatus", Status::Error, cont()),
+        row("fmi2GetBooleanStatus", Status::Ok, cont()),
+        row("fmi2GetStringStatus", Status::Error, cont()),
+        // Allowed in stepInProgress only, never reached: refused everywhere.
+        ("fmi2CancelStep", CS_STATES.to_vec(), Status::Error, cont()),
     ];
     if p.integer.found {
-        table.push(("fmi2GetInteger", &getters, Status::Ok, cont()));
+        table.push(row("fmi2GetInteger", Status::Ok, cont()));
     }
     if p.boolean.found {
-        table.push(("fmi2GetBoolean", &getters, Status::Ok, cont()));
+        table.push(row("fmi2GetBoolean", Status::Ok, cont()));
     }
+    // The setters with a parameter before the run; in stepComplete only inputs and tunable
+    // parameters may be set (below, variable by variable).
     for (func, pick) in [
         ("fmi2SetReal", p.real_settable),
         ("fmi2SetInteger", p.integer_settable),
         ("fmi2SetBoolean", p.boolean_settable),
     ] {
         if pick.found {
-            table.push((
-                func,
-                &[Instantiated, InitializationMode],
-                Status::Ok,
-                cont(),
-            ));
+            let before_the_run = states::allowed_among(func, &[Instantiated, InitializationMode]);
+            table.push((func, before_the_run, Status::Ok, cont()));
         }
     }
     let mut cases = Vec::new();
-    for (func, states, expect, after) in table {
-        for &s in states {
+    for (func, in_states, expect, after) in table {
+        for s in in_states {
             cases.push(inst_case(
                 "state_machine",
                 func,
@@ -381,6 +328,10 @@ pub fn allowed_call_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
         }
     }
     // fmi2ExitInitializationMode, then the first step from the start time.
+    assert!(states::allowed(
+        "fmi2ExitInitializationMode",
+        InitializationMode
+    ));
     cases.push(inst_case(
         "state_machine",
         "fmi2ExitInitializationMode",
@@ -413,6 +364,7 @@ pub fn allowed_call_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
             Base::String => continue,
         };
         let (func, act) = setter(v, value);
+        assert!(states::allowed(func, StepComplete));
         cases.push(inst_case(
             "state_machine",
             func,

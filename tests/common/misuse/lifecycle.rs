@@ -420,7 +420,7 @@ pub fn allowed_everywhere_cases(fmu: &'static WorkspaceFmu) -> Vec<Case> {
         fmu.id
     );
     let mut cases = Vec::new();
-    for s in ALL_STATES {
+    for s in CS_STATES {
         cases.push(inst_case(
             "allowed_everywhere",
             "fmi2Reset",

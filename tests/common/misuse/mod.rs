@@ -2,10 +2,12 @@
 //! `tests/every_fmu_misuse.rs`, every workspace FMU's): a [`Case`] names the FMI function, the
 //! state the instance is brought into, the arguments, the expected status, what the single
 //! error log line must say, and what must still work afterwards; [`run_case`] runs one on a
-//! [`WorkspaceFmu`], [`run_all`] a category. The case builders that need nothing but the model
-//! description are the submodules: [`calls`] (every function in every state, NULL component
-//! and arguments), [`values`] (value references, variabilities, non-finite values, declared
-//! bounds and enumerations), [`lifecycle`] (steps, debug logging, instantiation, FMU states).
+//! [`WorkspaceFmu`], [`run_all`] a category; the states, and which function each allows, are
+//! the tests' one FMI 2.0 state table (`common::states`). The case builders that need nothing
+//! but the model description are the submodules: [`calls`] (every function in every state,
+//! NULL component and arguments), [`values`] (value references, variabilities, non-finite
+//! values, declared bounds and enumerations), [`lifecycle`] (steps, debug logging,
+//! instantiation, FMU states).
 //!
 //! Included by the two catalogues only (`#[path = "common/misuse/mod.rs"] mod misuse;`), so
 //! that the other test binaries do not compile it.
@@ -23,6 +25,7 @@ use crate::common::fmu::WorkspaceFmu;
 use crate::common::logcap::Capture;
 use crate::common::model::Var;
 use crate::common::run::{Inst, Value, errors, read_var, set_var};
+pub use crate::common::states::{CS_STATES, St};
 use fmi2::fmi2CallbackFunctions;
 use fmi2_importer::{Fmi2Functions, LogRecord, Status};
 use model_description::schema::Causality;
@@ -31,23 +34,6 @@ use model_description::schema::Causality;
 pub const STEP: f64 = 1e-3;
 /// Time of an instance in stepComplete / terminated (one step taken), s.
 pub const T_SC: f64 = 1e-3;
-
-/// The FMI states a test can reach (stepInProgress/stepFailed/stepCanceled/error/fatal cannot
-/// be provoked with this synchronous FMU; every function allowed there is allowed in these).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum St {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    Terminated,
-}
-
-pub const ALL_STATES: [St; 4] = [
-    St::Instantiated,
-    St::InitializationMode,
-    St::StepComplete,
-    St::Terminated,
-];
 
 /// One thing the error line must contain.
 #[derive(Debug, Clone)]
@@ -196,6 +182,9 @@ pub fn bring(fmu: &'static WorkspaceFmu, state: St) -> Result<Inst, String> {
     let mut inst = fmu.instantiate("misuse");
     type Prep = Box<dyn Fn(&mut Inst) -> Status>;
     let steps: Vec<(&str, Prep)> = match state {
+        St::EventMode | St::ContinuousTimeMode => {
+            return Err(format!("{state:?} is no Co-Simulation state"));
+        }
         St::Instantiated => vec![],
         St::InitializationMode => vec![
             (
@@ -325,6 +314,9 @@ pub fn continue_from(
     holds: &Option<(String, f64)>,
 ) -> Result<(), String> {
     match state {
+        St::EventMode | St::ContinuousTimeMode => {
+            return Err(format!("{state:?} is no Co-Simulation state"));
+        }
         St::Instantiated => {
             step_ok(inst, "fmi2SetupExperiment", |i| {
                 i.setup_experiment(None, 0.0, None)
@@ -694,6 +686,7 @@ pub fn state_time(s: St) -> f64 {
     match s {
         St::Instantiated | St::InitializationMode => 0.0,
         St::StepComplete | St::Terminated => T_SC,
+        St::EventMode | St::ContinuousTimeMode => panic!("{s:?} is no Co-Simulation state"),
     }
 }
 
