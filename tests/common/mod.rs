@@ -13,6 +13,8 @@
 //! - [`reference`]: the physics core driven with the same communication steps.
 //! - [`me`]: the Model Exchange layout (from `<Derivatives>`) and `MeSim`, the importer's ME
 //!   master (`fmi2_importer::me_master`) over the quarter car.
+//! - [`states`]: the tests' one table of the FMI 2.0 state machine (which function in which
+//!   instance state), written from the standard.
 //! - `misuse/` (not a module here: the two misuse catalogues include it with `#[path]`): the
 //!   machinery of the misuse catalogue and its model-independent case builders.
 
@@ -24,6 +26,7 @@ pub mod me;
 pub mod model;
 pub mod reference;
 pub mod run;
+pub mod states;
 pub mod validate;
 
 #[allow(unused_imports)]
