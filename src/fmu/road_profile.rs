@@ -187,13 +187,6 @@ impl Model for RoadProfile {
         })
     }
 
-    fn get_boolean(&mut self, index: usize) -> Result<bool, String> {
-        Err(format!(
-            "'{}' is not a Boolean",
-            md::TABLE.variables[index].name
-        ))
-    }
-
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
         let var = &md::TABLE.variables[index];
         match var.causality {
@@ -218,13 +211,6 @@ impl Model for RoadProfile {
     fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
         self.params = table_params::with_integer(&self.params, index, value)?;
         Ok(())
-    }
-
-    fn set_boolean(&mut self, index: usize, _value: bool) -> Result<(), String> {
-        Err(format!(
-            "'{}' cannot be set",
-            md::TABLE.variables[index].name
-        ))
     }
 
     fn save(&self, w: &mut ByteWriter) {

@@ -299,13 +299,6 @@ impl Model for LunarRoverCorner {
         Ok(())
     }
 
-    fn set_boolean(&mut self, index: usize, _value: bool) -> Result<(), String> {
-        Err(format!(
-            "'{}' cannot be set",
-            md::TABLE.variables[index].name
-        ))
-    }
-
     fn save(&self, w: &mut ByteWriter) {
         table_params::save(&self.params, w);
         let i = &self.inputs;

@@ -120,20 +120,6 @@ impl Model for SpringDamper {
         .ok_or_else(|| format!("'{}' is not bound (internal error)", var.name))
     }
 
-    fn get_integer(&mut self, index: usize) -> Result<i32, String> {
-        Err(format!(
-            "'{}' is not an Integer",
-            md::TABLE.variables[index].name
-        ))
-    }
-
-    fn get_boolean(&mut self, index: usize) -> Result<bool, String> {
-        Err(format!(
-            "'{}' is not a Boolean",
-            md::TABLE.variables[index].name
-        ))
-    }
-
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
         let var = &md::TABLE.variables[index];
         match var.causality {
@@ -150,20 +136,6 @@ impl Model for SpringDamper {
             }
             _ => Err(format!("'{}' cannot be set", var.name)),
         }
-    }
-
-    fn set_integer(&mut self, index: usize, _value: i32) -> Result<(), String> {
-        Err(format!(
-            "'{}' cannot be set",
-            md::TABLE.variables[index].name
-        ))
-    }
-
-    fn set_boolean(&mut self, index: usize, _value: bool) -> Result<(), String> {
-        Err(format!(
-            "'{}' cannot be set",
-            md::TABLE.variables[index].name
-        ))
     }
 
     fn save(&self, w: &mut ByteWriter) {

@@ -70,6 +70,11 @@ pub struct EventUpdate {
 }
 
 impl ModelInfo {
+    /// The name of the variable at table index `index` (`?` for an index beyond the table).
+    pub fn variable_name(&self, index: usize) -> &'static str {
+        self.variables.get(index).map_or("?", |v| v.name)
+    }
+
     /// The variable with value reference `vr` in the space `kind`, as (table index, variable).
     pub fn find(&self, kind: BaseKind, vr: u32) -> Option<(usize, &'static Variable)> {
         let space = match kind {
@@ -134,11 +139,22 @@ pub trait Model: Clone + std::fmt::Debug + 'static {
     /// answers). Called in the states where getters are allowed.
     fn get_real(&mut self, index: usize) -> Result<f64, String>;
 
-    /// The Integer or Enumeration variable at table index `index`.
-    fn get_integer(&mut self, index: usize) -> Result<i32, String>;
+    /// The Integer or Enumeration variable at table index `index`. The default is that of a
+    /// model without any (the layer calls it only for a variable of that type).
+    fn get_integer(&mut self, index: usize) -> Result<i32, String> {
+        Err(format!(
+            "'{}' is not an Integer",
+            Self::INFO.variable_name(index)
+        ))
+    }
 
-    /// The Boolean variable at table index `index`.
-    fn get_boolean(&mut self, index: usize) -> Result<bool, String>;
+    /// The Boolean variable at table index `index`. The default is that of a model without any.
+    fn get_boolean(&mut self, index: usize) -> Result<bool, String> {
+        Err(format!(
+            "'{}' is not a Boolean",
+            Self::INFO.variable_name(index)
+        ))
+    }
 
     /// Sets the Real variable at table index `index`: the layer has checked that it may be
     /// set now and that `value` is finite and within its declared range; the model checks its
@@ -146,11 +162,25 @@ pub trait Model: Clone + std::fmt::Debug + 'static {
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String>;
 
     /// Sets the Integer or Enumeration variable at table index `index` (within its declared
-    /// range, checked by the layer). On error nothing changes.
-    fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String>;
+    /// range, checked by the layer). On error nothing changes. The default is that of a model
+    /// with no settable one.
+    fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
+        let _ = value;
+        Err(format!(
+            "'{}' cannot be set",
+            Self::INFO.variable_name(index)
+        ))
+    }
 
-    /// Sets the Boolean variable at table index `index`. On error nothing changes.
-    fn set_boolean(&mut self, index: usize, value: bool) -> Result<(), String>;
+    /// Sets the Boolean variable at table index `index`. On error nothing changes. The default
+    /// is that of a model with no settable one.
+    fn set_boolean(&mut self, index: usize, value: bool) -> Result<(), String> {
+        let _ = value;
+        Err(format!(
+            "'{}' cannot be set",
+            Self::INFO.variable_name(index)
+        ))
+    }
 
     /// Co-Simulation, fmi2SetRealInputDerivatives: the derivative of order `order` of the
     /// Real input at table index `index` is `value` (finite, checked by the layer) for the
