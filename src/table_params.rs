@@ -70,7 +70,7 @@ fn accept_unless_its_own_rule<P: TableParams>(next: P, index: usize) -> Result<P
 }
 
 /// `params` with the Real parameter at `index` set to `value` (see
-/// [`accept_unless_its_own_rule`]).
+/// `accept_unless_its_own_rule`).
 pub fn with_real<P: TableParams>(params: &P, index: usize, value: f64) -> Result<P, String> {
     let mut next = params.clone();
     if !next.set_real(index, value) {
@@ -80,7 +80,7 @@ pub fn with_real<P: TableParams>(params: &P, index: usize, value: f64) -> Result
 }
 
 /// `params` with the Integer or Enumeration parameter at `index` set to `value` (see
-/// [`accept_unless_its_own_rule`]).
+/// `accept_unless_its_own_rule`).
 pub fn with_integer<P: TableParams>(params: &P, index: usize, value: i32) -> Result<P, String> {
     let mut next = params.clone();
     if !next.set_integer(index, value)? {

@@ -23,8 +23,8 @@
 //! The generated code refers to `crate::error::ParamError` (`ParamError::new(name, value,
 //! allowed)`) of the including crate.
 //!
-//! The submodules: [`structs`] (the four structs), [`model`] ([`model_module`]), [`registry`]
-//! ([`bindings_module`]), [`enums`] ([`enums_module`]).
+//! The submodules: `structs` (the four structs), `model` ([`model_module`]), `registry`
+//! ([`bindings_module`]), `enums` ([`enums_module`]).
 
 mod enums;
 mod model;

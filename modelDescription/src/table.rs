@@ -3,8 +3,8 @@
 //! the rest of a model's table ([`ModelTable`]): units, enumeration types, log categories,
 //! the default experiment and the capabilities.
 //!
-//! The submodules: [`kinds`] (the FMI attributes of a variable), [`variable`] (a row),
-//! [`types`] (units and enumeration types), [`model`] (the whole table); every item is
+//! The submodules: `kinds` (the FMI attributes of a variable), `variable` (a row),
+//! `types` (units and enumeration types), `model` (the whole table); every item is
 //! re-exported here.
 
 mod kinds;

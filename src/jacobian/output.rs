@@ -88,7 +88,7 @@ impl Output {
         Output::ZRms,
     ];
 
-    /// Row index in the output arrays of [`Jacobian`].
+    /// Row index in the output arrays of [`super::Jacobian`].
     #[inline]
     pub fn index(self) -> usize {
         self as usize

@@ -141,7 +141,7 @@ impl Simulation {
     }
 
     /// The positions X, m, that a state of this run may hold at the current time: from X0
-    /// back by [`REACH_MARGIN`] to what the speed limit reaches, plus the margin (a solver's
+    /// back by `REACH_MARGIN` to what the speed limit reaches, plus the margin (a solver's
     /// trial states and a time set after the states stay far inside).
     pub fn reachable_distance(&self) -> (f64, f64) {
         let x0 = self.params.x_start;

@@ -8,9 +8,9 @@
 //! Safety of every function: the arguments are those of the FMI 2.0 C API, with the pointers
 //! and array lengths it promises (NULL pointers are checked).
 //!
-//! The prologue and the pointer helpers are here; the functions are in [`common`] (version,
-//! instances, set-up, variables), [`states`] (FMU states and their serialisation),
-//! [`cosim`] (Co-Simulation: derivatives of inputs and outputs, steps, status) and [`me`]
+//! The prologue and the pointer helpers are here; the functions are in `common` (version,
+//! instances, set-up, variables), `states` (FMU states and their serialisation),
+//! `cosim` (Co-Simulation: derivatives of inputs and outputs, steps, status) and `me`
 //! (Model Exchange: events, time, continuous states, derivatives, event indicators).
 
 #![allow(non_snake_case)]
