@@ -23,6 +23,9 @@ cargo fmt --all -- --check
 step "cargo clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
+step "cargo doc (the workspace's crates, warnings are errors: every intra-doc link resolves)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+
 step "build the FMUs (target/fmu/*.fmu: linux64 and win64 binaries, the test models too; the win64 toolchain is made on first use)"
 cargo run --release --quiet -p packaging -- build
 
