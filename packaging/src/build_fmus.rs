@@ -123,8 +123,9 @@ pub fn build(paths: &Paths, opts: BuildOptions) -> Result<Built, String> {
     let mut fmus = Vec::new();
     for fmu in wanted {
         let (so, bins) = binaries(paths, opts.kind, win.as_ref(), fmu.entry().library_crate)?;
-        // The FMUs with documentation of their own; any other gets the page the generic
-        // component makes from its table.
+        // The FMUs with documentation of their own; any other (the test model, an FMU just
+        // registered) gets the page the generic component makes from its table. The arm stays
+        // when every FMU has its own, hence the allow.
         let component = match fmu {
             RegisteredFmu::LunarRoverQuarterCar => None,
             RegisteredFmu::RoadProfile => Some(road_fmu::component()),

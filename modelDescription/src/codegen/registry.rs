@@ -19,20 +19,6 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
     );
     for f in registry {
         let (m, id) = (f.module, f.table.model_identifier);
-        let has = |c: Causality| f.table.variables.iter().any(|v| v.causality == c);
-        for (group, causality) in [
-            ("Outputs", Causality::Output),
-            ("Calculated", Causality::CalculatedParameter),
-        ] {
-            if has(causality) {
-                writeln!(
-                    s,
-                    "// Its {group} are handed out only while finite.\n\
-                     crate::finite::finite_values!({m}::{group});\n"
-                )
-                .unwrap();
-            }
-        }
         writeln!(
             s,
             "/// `{id}`: the generated bindings of its table.\n\
@@ -50,6 +36,24 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
              <crate::fmu::{m}::{id} as fmi2::export::Model>::INFO;\n"
         )
         .unwrap();
+        let has = |c: Causality| f.table.variables.iter().any(|v| v.causality == c);
+        for (group, what, causality) in [
+            ("Outputs", "outputs", Causality::Output),
+            (
+                "Calculated",
+                "calculated parameters",
+                Causality::CalculatedParameter,
+            ),
+        ] {
+            if has(causality) {
+                writeln!(
+                    s,
+                    "// Its {what} are handed out only while finite.\n\
+                     crate::finite::finite_values!({m}::{group});\n"
+                )
+                .unwrap();
+            }
+        }
     }
     let variants: Vec<&str> = registry.iter().map(|f| f.table.model_identifier).collect();
     let arms = |item: &str| -> String {
