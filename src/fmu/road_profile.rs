@@ -243,13 +243,7 @@ impl Model for RoadProfile {
             0 => {}
             1 => {
                 let (t, x) = (r.f64()?, r.f64()?);
-                let elapsed = t - experiment.start;
-                if !(t.is_finite() && elapsed >= 0.0) {
-                    return Err(format!(
-                        "time {t} s (allowed: finite and at least the start time {} s)",
-                        experiment.start
-                    ));
-                }
+                let elapsed = experiment.elapsed_at(t)?;
                 crate::reach::check_travelled("distance X", x, elapsed)?;
                 source.initialize(experiment.start, Interface::CoSimulation)?;
                 let run = source.run.as_mut().ok_or("no run (internal error)")?;

@@ -169,12 +169,7 @@ impl Model for SpringDamper {
             0 => {}
             1 => {
                 let (t, x, v) = (r.f64()?, r.f64()?, r.f64()?);
-                if !(t.is_finite() && t >= experiment.start) {
-                    return Err(format!(
-                        "time {t} s (allowed: finite and at least the start time {} s)",
-                        experiment.start
-                    ));
-                }
+                experiment.elapsed_at(t)?;
                 let motion = Motion { x, v };
                 outputs(motion).map_err(|e| format!("it is no state of this model: {e}"))?;
                 model.initialize(experiment.start, Interface::CoSimulation)?;

@@ -100,6 +100,21 @@ pub struct Experiment {
     pub stop: Option<f64>,
 }
 
+impl Experiment {
+    /// The time elapsed since the start at `t` s, if a run of this experiment can be at `t`
+    /// (finite and at least the start time: what a restored state must say); else the error.
+    pub fn elapsed_at(&self, t: f64) -> Result<f64, String> {
+        if t.is_finite() && t >= self.start {
+            Ok(t - self.start)
+        } else {
+            Err(format!(
+                "time {t} s (allowed: finite and at least the start time {} s)",
+                self.start
+            ))
+        }
+    }
+}
+
 /// A model behind the generic FMI 2.0 layer (Co-Simulation, and Model Exchange where
 /// [`ModelInfo::model_exchange`] is set and the `me_*` methods are provided).
 ///
