@@ -80,8 +80,13 @@ impl Model {
             params.r,
         );
         Model {
-            contact: Contact::new(&params),
-            terrain: Terrain::new(&params, 0.0, cfg.contact == ContactModel::Rigid),
+            contact: Contact::new(&params.contact()).expect("contact"),
+            terrain: Terrain::new(
+                &params.road(),
+                params.r,
+                0.0,
+                cfg.contact == ContactModel::Rigid,
+            ),
             grid: TimeGrid { t0: 0.0, h: 1e-3 },
             wk: WkFilter::new(),
             coef,
@@ -666,8 +671,8 @@ fn directional_derivative_helper() {
         contact_model: ContactModel::SoilHysteretic,
         ..Params::default()
     };
-    let contact = Contact::new(&params);
-    let mut terrain = Terrain::new(&params, 0.0, false);
+    let contact = Contact::new(&params.contact()).expect("contact");
+    let mut terrain = Terrain::new(&params.road(), params.r, 0.0, false);
     let mut env = Environment {
         coef: &m.coef,
         inputs: &inputs,

@@ -1,7 +1,10 @@
 //! Parameters and inputs of the quarter car, their defaults (MODEL.md section 6) and validation.
 
+use crate::contact::{ContactSpec, PointSoil, RigidTyre, SoilNodes, Wheel};
 use crate::error::ParamError;
-use crate::road::{RoadClass, RoadSpectrum};
+use crate::road::{RoadSpec, RoadSpectrum};
+use crate::rover::corner::CornerSpec;
+use crate::suspension::Suspension;
 use crate::terramechanics::Soil;
 
 /// How the wheel meets the ground, how the terrain height is produced (generated from the FMU's
@@ -28,7 +31,7 @@ pub const N00_MIN: f64 = 1e-4;
 impl Params {
     /// The soil in effect: the preset if one is chosen, else the explicit parameters.
     pub fn soil(&self) -> Soil {
-        self.soil_preset.soil(self.shear_k).unwrap_or(Soil {
+        self.soil_preset.resolve(Soil {
             kc: self.kc,
             kphi: self.kphi,
             n: self.n,
@@ -38,15 +41,80 @@ impl Params {
         })
     }
 
+    /// The wheel.
+    pub fn wheel(&self) -> Wheel {
+        Wheel {
+            r: self.r,
+            b: self.b,
+            m2: self.m2,
+        }
+    }
+
+    /// The suspension (as the parameters set it; a run's tuned suspension is its own).
+    pub fn suspension(&self) -> Suspension {
+        Suspension {
+            k: self.k,
+            c: self.c,
+        }
+    }
+
+    /// The contact: the wheel, the rigid road's penalty contact, the point soil law and the
+    /// hysteretic soil's grid.
+    pub fn contact(&self) -> ContactSpec {
+        ContactSpec {
+            model: self.contact_model,
+            wheel: self.wheel(),
+            tyre: RigidTyre {
+                kt: self.kt,
+                zeta_t: self.zeta_t,
+            },
+            soil: PointSoil {
+                soil: self.soil(),
+                c1: self.c1,
+                c2: self.c2,
+                load_law: self.load_law,
+                c_s: self.c_s,
+            },
+            nodes: Some(SoilNodes {
+                dx_soil: self.dx_soil,
+                k_e: self.k_e,
+            }),
+        }
+    }
+
+    /// The road.
+    pub fn road(&self) -> RoadSpec {
+        RoadSpec {
+            method: self.road_method,
+            spectrum: RoadSpectrum::of_class(self.road_class, self.gd_n0, self.w, self.n00),
+            seed: self.seed,
+            dx_road: self.dx_road,
+        }
+    }
+
+    /// The quarter car's wheel, suspension, contact and road as a rover corner carrying the
+    /// sprung mass `m1` (the rover runs the hysteretic soil's grid and the time filter road
+    /// in no corner: the corner refuses them).
+    pub fn corner(&self) -> CornerSpec {
+        CornerSpec {
+            m1: self.m1,
+            g: self.g,
+            suspension: self.suspension(),
+            contact: self.contact(),
+            road: self.road(),
+            x_start: self.x_start,
+            h_max: self.h_max,
+        }
+    }
+
     /// Equivalent sinkage modulus ks = kc/b + kphi of the soil in effect, N/m^(n+2).
     pub fn ks(&self) -> f64 {
-        let s = self.soil();
-        crate::terramechanics::sinkage_modulus(s.kc, s.kphi, self.b)
+        self.contact().ks()
     }
 
     /// Rigid-road contact damping ct = 2*zeta_t*sqrt(kt*m2), N*s/m.
     pub fn ct(&self) -> f64 {
-        2.0 * self.zeta_t * (self.kt * self.m2).sqrt()
+        self.contact().ct()
     }
 
     /// Weight carried by the wheel, (m1 + m2)*g, N.
@@ -54,59 +122,20 @@ impl Params {
         (self.m1 + self.m2) * self.g
     }
 
-    /// The road spectrum of the chosen class (or the custom Gd_n0 and w).
-    pub fn road_spectrum(&self) -> RoadSpectrum {
-        RoadSpectrum::of_class(self.road_class, self.gd_n0, self.w, self.n00)
-    }
-
-    /// Checks every parameter; the error names the first offending parameter, its value and the
-    /// allowed range. Nothing is clamped. First the declared ranges of the variable table (every
-    /// Real finite and within its declared `[min, max]`: generated from the table), then the
-    /// rules that involve several parameters.
+    /// Checks every parameter; the error names the first offending parameter, its value and
+    /// the allowed range. Nothing is clamped. First the declared ranges of the variable table
+    /// (every Real finite and within its declared `[min, max]`: generated from the table),
+    /// then the rules of the contact and of the road (their own, where the physics defines
+    /// them) and the quarter car's own: the running RMS's window in steps.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_declared_ranges()?;
-        let c12 = self.c1 + self.c2;
-        if c12 >= 1.0 {
-            return Err(ParamError::new(
-                "c1 + c2",
-                c12,
-                format!("0 <= c1 + c2 < 1 (c1 = {}, c2 = {})", self.c1, self.c2),
-            ));
-        }
-        if self.road_class == RoadClass::Custom
-            && self.w != 2.0
-            && matches!(self.road_method, RoadMethod::Ar1 | RoadMethod::TimeFilter)
-        {
-            return Err(ParamError::new(
-                "w",
-                self.w,
-                "w = 2 with road_method ar1 or time_filter (an Ornstein-Uhlenbeck profile has slope -2; use harmonic for other exponents)",
-            ));
-        }
-        if self.dx_soil > self.r / 4.0 {
-            return Err(ParamError::new(
-                "dx_soil",
-                self.dx_soil,
-                format!("0 < dx_soil <= r/4 = {} m", self.r / 4.0),
-            ));
-        }
+        self.contact().validate()?;
+        self.road().validate()?;
         if self.rms_window / self.h_max > 1e7 {
             return Err(ParamError::new(
                 "rms_window",
                 self.rms_window,
                 format!("rms_window <= 1e7 * h_max = {} s", 1e7 * self.h_max),
-            ));
-        }
-        // The soil in effect (a preset may replace kc, kphi, n).
-        let ks = self.ks();
-        if !(ks.is_finite() && ks > 0.0) {
-            return Err(ParamError::new(
-                "ks",
-                ks,
-                format!(
-                    "ks = kc/b + kphi > 0 (kc = {}, kphi = {}, b = {})",
-                    self.kc, self.kphi, self.b
-                ),
             ));
         }
         Ok(())
@@ -143,6 +172,7 @@ impl Inputs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::road::RoadClass;
 
     fn err_of(p: &Params) -> ParamError {
         p.validate().expect_err("must be rejected")
@@ -156,7 +186,7 @@ mod tests {
         assert!((p.weight() - 267.3).abs() < 1e-9);
         assert!((p.ks() - 826_086.956_521_739).abs() < 1e-3);
         assert!((p.ct() - 0.6 * (2e6f64 * 15.0).sqrt()).abs() < 1e-9);
-        assert!((p.road_spectrum().gd_n0 - 4096e-6).abs() < 1e-15);
+        assert!((p.road().spectrum.gd_n0 - 4096e-6).abs() < 1e-15);
     }
 
     /// Every validation rule, with its message.

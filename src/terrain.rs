@@ -7,8 +7,8 @@
 //! treat the ground under the wheel as level at that height (the rigid envelope degenerates to the
 //! raw height, the hysteretic node grid is shifted vertically by it).
 
-use crate::params::{Params, RoadMethod};
-use crate::road::{Ar1Road, HarmonicRoad, Profile, RoadSpectrum, TimeFilterRoad, WheelEnvelope};
+use crate::params::RoadMethod;
+use crate::road::{Ar1Road, HarmonicRoad, Profile, RoadSpec, TimeFilterRoad, WheelEnvelope};
 
 /// Number of harmonic bands of the `Harmonic` road.
 pub const HARMONIC_BANDS: usize = 1000;
@@ -30,16 +30,12 @@ pub enum ProfileRoad {
 }
 
 impl ProfileRoad {
-    /// The profile of road method `method` (`None` for the roads given in time) with `spectrum`,
-    /// grid spacing `dx_road` m and `seed`: the same road for the same arguments in every model.
-    pub fn new(
-        method: RoadMethod,
-        spectrum: RoadSpectrum,
-        dx_road: f64,
-        seed: i32,
-    ) -> Option<ProfileRoad> {
-        let seed = seed as i64 as u64;
-        match method {
+    /// The profile of `road` (`None` for the roads given in time): the same road for the
+    /// same spec in every model.
+    pub fn new(road: &RoadSpec) -> Option<ProfileRoad> {
+        let seed = road.seed as i64 as u64;
+        let (spectrum, dx_road) = (road.spectrum, road.dx_road);
+        match road.method {
             RoadMethod::Ar1 => Some(ProfileRoad::Ar1(Ar1Road::new(spectrum, dx_road, seed))),
             RoadMethod::Harmonic => Some(ProfileRoad::Harmonic(HarmonicRoad::new(
                 spectrum,
@@ -184,24 +180,23 @@ pub struct GroundSample {
 }
 
 impl Terrain {
-    /// Builds the terrain of `params`; `q_ext` is the initial external height, m.
-    pub fn new(params: &Params, q_ext: f64, with_envelope: bool) -> Terrain {
-        let spectrum = params.road_spectrum();
-        let seed = params.seed as i64 as u64;
-        let profile = |road: ProfileRoad| Terrain::Profile {
-            road,
-            envelope: with_envelope.then(|| WheelEnvelope::new(params.r, params.dx_road)),
-            dx: params.dx_road,
+    /// Builds the terrain of `road` under a wheel of radius `r` m (the rigid wheel's
+    /// envelope, with `with_envelope`); `q_ext` is the initial external height, m.
+    pub fn new(road: &RoadSpec, r: f64, q_ext: f64, with_envelope: bool) -> Terrain {
+        let profile = |profile: ProfileRoad| Terrain::Profile {
+            road: profile,
+            envelope: with_envelope.then(|| WheelEnvelope::new(r, road.dx_road)),
+            dx: road.dx_road,
             ahead: false,
             segment: None,
         };
-        match ProfileRoad::new(params.road_method, spectrum, params.dx_road, params.seed) {
-            Some(road) => profile(road),
-            None if params.road_method == RoadMethod::TimeFilter => {
-                let road = TimeFilterRoad::new(spectrum, seed);
-                let q = road.height();
+        match ProfileRoad::new(road) {
+            Some(p) => profile(p),
+            None if road.method == RoadMethod::TimeFilter => {
+                let filter = TimeFilterRoad::new(road.spectrum, road.seed as i64 as u64);
+                let q = filter.height();
                 Terrain::TimeFilter(TimeFilterTrack {
-                    road,
+                    road: filter,
                     interval: -1,
                     q_start: q,
                     q_end: q,

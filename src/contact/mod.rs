@@ -3,11 +3,14 @@
 
 pub mod hysteretic;
 pub mod partials;
+pub mod spec;
 
-use crate::params::{ContactModel, Params};
+use crate::error::SimError;
+use crate::params::ContactModel;
 use crate::terrain::{Terrain, TimeGrid};
 use crate::terramechanics::WheelSoil;
 use hysteretic::HystereticSoil;
+pub use spec::{ContactSpec, PointSoil, RigidTyre, SoilNodes, Wheel};
 
 /// Nodes of the hysteretic soil kept behind the wheel (its rut memory), m.
 pub const RUT_MEMORY_BEHIND: f64 = 20.0;
@@ -81,31 +84,36 @@ impl ContactForce {
 }
 
 impl Contact {
-    /// Builds the contact law of `params`.
-    pub fn new(params: &Params) -> Contact {
-        match params.contact_model {
+    /// Builds the contact law of `spec` (not validated: see [`ContactSpec::validate`]); an
+    /// error for the hysteretic soil without its node grid.
+    pub fn new(spec: &ContactSpec) -> Result<Contact, SimError> {
+        Ok(match spec.model {
             ContactModel::Rigid => Contact::Rigid {
-                kt: params.kt,
-                ct: params.ct(),
+                kt: spec.tyre.kt,
+                ct: spec.ct(),
             },
             ContactModel::Soil => Contact::Soil {
-                wheel: wheel_soil(params),
-                c_s: params.c_s,
+                wheel: wheel_soil(spec),
+                c_s: spec.soil.c_s,
             },
             ContactModel::SoilHysteretic => {
-                let soil = params.soil();
+                let nodes = spec.nodes.ok_or_else(|| {
+                    SimError::Unsupported(
+                        "the hysteretic soil without its node grid (dx_soil, k_e)".into(),
+                    )
+                })?;
                 Contact::Hysteretic {
                     soil: HystereticSoil::new(
-                        params.dx_soil,
-                        params.ks(),
-                        soil.n,
-                        params.b,
-                        params.k_e,
+                        nodes.dx_soil,
+                        spec.ks(),
+                        spec.soil.soil.n,
+                        spec.wheel.b,
+                        nodes.k_e,
                     ),
-                    c_s: params.c_s,
+                    c_s: spec.soil.c_s,
                 }
             }
-        }
+        })
     }
 
     /// The vertical force for wheel radius `r` m in state `w` on `terrain`, with every field of
@@ -286,14 +294,8 @@ fn clamp_positive(f: f64) -> f64 {
     if f <= 0.0 { 0.0 } else { f }
 }
 
-/// The point-contact wheel-soil law of `params`.
-pub fn wheel_soil(params: &Params) -> WheelSoil {
-    WheelSoil::new(
-        params.r,
-        params.b,
-        params.soil(),
-        params.c1,
-        params.c2,
-        params.load_law,
-    )
+/// The point-contact wheel-soil law of `spec`.
+pub fn wheel_soil(spec: &ContactSpec) -> WheelSoil {
+    let (w, s) = (&spec.wheel, &spec.soil);
+    WheelSoil::new(w.r, w.b, s.soil, s.c1, s.c2, s.load_law)
 }

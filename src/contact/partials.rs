@@ -374,8 +374,8 @@ mod tests {
             ..Params::default()
         };
         let grid = TimeGrid { t0: 0.0, h: 1e-3 };
-        let mut raw = Terrain::new(&params, 0.0, false);
-        let mut with_env = Terrain::new(&params, 0.0, true);
+        let mut raw = Terrain::new(&params.road(), params.r, 0.0, false);
+        let mut with_env = Terrain::new(&params.road(), params.r, 0.0, true);
         for k in 0..50 {
             let x = 0.3 + 0.0137 * k as f64;
             let e = slope_step(params.dx_road);
@@ -398,8 +398,8 @@ mod tests {
             contact_model: ContactModel::SoilHysteretic,
             ..Params::default()
         };
-        let contact = Contact::new(&params);
-        let mut terrain = Terrain::new(&params, 0.0, false);
+        let contact = Contact::new(&params.contact()).expect("contact");
+        let mut terrain = Terrain::new(&params.road(), params.r, 0.0, false);
         let grid = TimeGrid { t0: 0.0, h: 1e-3 };
         let w = WheelState {
             x: 0.0,

@@ -11,32 +11,28 @@ use crate::finite::FiniteValues;
 use crate::model_description::enums::ProfileMethod;
 use crate::model_description::road_profile::{self as md, Inputs, Outputs, Params};
 use crate::params::RoadMethod;
-use crate::road::{RoadClass, RoadSpectrum};
+use crate::road::{RoadSpec, RoadSpectrum};
 use crate::table_params;
 use crate::terrain::ProfileRoad;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
 use model_description::table::Causality;
 
 impl Params {
-    /// The road spectrum of the chosen class (or the custom `Gd_n0` and `w`).
-    pub fn road_spectrum(&self) -> RoadSpectrum {
-        RoadSpectrum::of_class(self.road_class, self.gd_n0, self.w, self.n00)
+    /// The road.
+    pub fn road(&self) -> RoadSpec {
+        RoadSpec {
+            method: self.road_method.into(),
+            spectrum: RoadSpectrum::of_class(self.road_class, self.gd_n0, self.w, self.n00),
+            seed: self.seed,
+            dx_road: self.dx_road,
+        }
     }
 
-    /// Checks every parameter: the declared ranges, then the exponent a method can give.
+    /// Checks every parameter: the declared ranges, then the road's rule between its method
+    /// and its spectrum.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_declared_ranges()?;
-        if self.road_class == RoadClass::Custom
-            && self.w != 2.0
-            && self.road_method == ProfileMethod::Ar1
-        {
-            return Err(ParamError::new(
-                "w",
-                self.w,
-                "w = 2 with road_method ar1 (an Ornstein-Uhlenbeck profile has slope -2; use harmonic for other exponents)",
-            ));
-        }
-        Ok(())
+        self.road().validate()
     }
 }
 
@@ -99,13 +95,8 @@ impl RoadProfile {
                 self.params.validate().map_err(|e| {
                     format!("outputs are not available with the current parameters: {e}")
                 })?;
-                let mut road = ProfileRoad::new(
-                    self.params.road_method.into(),
-                    self.params.road_spectrum(),
-                    self.params.dx_road,
-                    self.params.seed,
-                )
-                .ok_or("no profile road (internal error)")?;
+                let mut road = ProfileRoad::new(&self.params.road())
+                    .ok_or("no profile road (internal error)")?;
                 Run::outputs(&mut road, &self.params, 0.0, self.inputs.v)
             }
         }
@@ -125,13 +116,8 @@ impl Model for RoadProfile {
 
     fn initialize(&mut self, start: f64, _interface: Interface) -> Result<String, String> {
         self.params.validate().map_err(|e| e.to_string())?;
-        let mut road = ProfileRoad::new(
-            self.params.road_method.into(),
-            self.params.road_spectrum(),
-            self.params.dx_road,
-            self.params.seed,
-        )
-        .ok_or("no profile road (internal error)")?;
+        let mut road =
+            ProfileRoad::new(&self.params.road()).ok_or("no profile road (internal error)")?;
         let outputs = Run::outputs(&mut road, &self.params, 0.0, self.inputs.v)?;
         self.run = Some(Run {
             road,
@@ -261,7 +247,7 @@ impl Model for RoadProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::road::Profile;
+    use crate::road::{Profile, RoadClass};
 
     #[test]
     fn the_profile_is_the_quarter_cars_road_bit_for_bit() {
@@ -271,7 +257,7 @@ mod tests {
                 seed: 7,
                 ..crate::params::Params::default()
             };
-            let mut theirs = match crate::terrain::Terrain::new(&qc, 0.0, false) {
+            let mut theirs = match crate::terrain::Terrain::new(&qc.road(), qc.r, 0.0, false) {
                 crate::terrain::Terrain::Profile { road, .. } => road,
                 _ => panic!("a profile"),
             };

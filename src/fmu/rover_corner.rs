@@ -5,63 +5,75 @@
 //! force `F` on the chassis (deviation from static), plus the wheel's own outputs and metrics.
 
 use crate::codec::{ByteReader, ByteWriter};
+use crate::contact::{ContactSpec, PointSoil, RigidTyre, Wheel};
 use crate::error::{ParamError, SimError};
 use crate::finite::FiniteValues;
 use crate::model_description::enums::{ContactModel, CornerContactModel, CornerRoadMethod};
 use crate::model_description::rover_corner::{self as md, Calculated, Inputs, Outputs, Params};
 use crate::params::RoadMethod;
-use crate::rover::corner::{Corner, Track};
+use crate::road::{RoadSpec, RoadSpectrum};
+use crate::rover::corner::{Corner, CornerSpec, Track};
 use crate::rover::corner_run::{CornerInputs, CornerRun, STATES};
+use crate::suspension::Suspension;
 use crate::table_params;
+use crate::terramechanics::Soil;
 use fmi2::export::instance::within_declared_bounds;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
 use model_description::table::Causality;
 
 impl Params {
-    /// The quarter car's parameters of this corner (its wheel, suspension, soil and road;
-    /// the quarter car's other parameters at their defaults, unused by a corner).
-    pub fn quarter_car(&self) -> crate::params::Params {
-        crate::params::Params {
+    /// What this corner is made of: its wheel, suspension, contact and road.
+    pub fn spec(&self) -> CornerSpec {
+        let wheel = Wheel {
             r: self.r,
             b: self.b,
-            m1: self.m1,
             m2: self.m2,
-            k: self.k,
-            c: self.c,
+        };
+        CornerSpec {
+            m1: self.m1,
             g: self.g,
-            contact_model: match self.contact_model {
-                CornerContactModel::Rigid => ContactModel::Rigid,
-                CornerContactModel::Soil => ContactModel::Soil,
+            suspension: Suspension {
+                k: self.k,
+                c: self.c,
             },
-            load_law: self.load_law,
-            soil_preset: self.soil_preset,
-            kc: self.kc,
-            kphi: self.kphi,
-            n: self.n,
-            cohesion: self.cohesion,
-            phi: self.phi,
-            shear_k: self.shear_k,
-            c1: self.c1,
-            c2: self.c2,
-            c_s: self.c_s,
-            kt: self.kt,
-            zeta_t: self.zeta_t,
-            road_method: match self.road_method {
-                CornerRoadMethod::Ar1 => RoadMethod::Ar1,
-                CornerRoadMethod::Harmonic => RoadMethod::Harmonic,
-                CornerRoadMethod::External => RoadMethod::External,
+            contact: ContactSpec {
+                model: match self.contact_model {
+                    CornerContactModel::Rigid => ContactModel::Rigid,
+                    CornerContactModel::Soil => ContactModel::Soil,
+                },
+                wheel,
+                tyre: RigidTyre {
+                    kt: self.kt,
+                    zeta_t: self.zeta_t,
+                },
+                soil: PointSoil {
+                    soil: self.soil_preset.resolve(Soil {
+                        kc: self.kc,
+                        kphi: self.kphi,
+                        n: self.n,
+                        cohesion: self.cohesion,
+                        phi: self.phi,
+                        shear_modulus: self.shear_k,
+                    }),
+                    c1: self.c1,
+                    c2: self.c2,
+                    load_law: self.load_law,
+                    c_s: self.c_s,
+                },
+                nodes: None,
             },
-            road_class: self.road_class,
-            seed: self.seed,
+            road: RoadSpec {
+                method: match self.road_method {
+                    CornerRoadMethod::Ar1 => RoadMethod::Ar1,
+                    CornerRoadMethod::Harmonic => RoadMethod::Harmonic,
+                    CornerRoadMethod::External => RoadMethod::External,
+                },
+                spectrum: RoadSpectrum::of_class(self.road_class, self.gd_n0, self.w, self.n00),
+                seed: self.seed,
+                dx_road: self.dx_road,
+            },
             x_start: self.x_start,
-            gd_n0: self.gd_n0,
-            w: self.w,
-            dx_road: self.dx_road,
-            n00: self.n00,
             h_max: self.h_max,
-            // The hysteretic soil's node spacing, unused by a corner, within its rule r/4.
-            dx_soil: crate::params::Params::default().dx_soil.min(self.r / 4.0),
-            ..crate::params::Params::default()
         }
     }
 
@@ -78,12 +90,12 @@ impl Params {
         }
     }
 
-    /// Checks every parameter: the declared ranges, the quarter car's rules for the rows it
-    /// shares and the track.
+    /// Checks every parameter: the declared ranges, the track, and the rules of the
+    /// corner's contact and road.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_declared_ranges()?;
         self.wheel_track()?;
-        self.quarter_car().validate()
+        self.spec().validate()
     }
 
     /// The corner of these parameters, set up at its static equilibrium under the start
@@ -91,7 +103,7 @@ impl Params {
     pub fn corner(&self, start_inputs: (f64, f64)) -> Result<Corner, SimError> {
         self.validate()?;
         let track = self.wheel_track()?;
-        Corner::new(&self.quarter_car(), self.x_offset, track, start_inputs)
+        Corner::new(&self.spec(), self.x_offset, track, start_inputs)
     }
 }
 
@@ -145,7 +157,7 @@ fn outputs_of(run: &mut CornerRun, inputs: &Inputs) -> Result<Outputs, String> {
 
 /// The calculated parameters of `corner`.
 fn calculated_of(corner: &Corner) -> Calculated {
-    let p = corner.params();
+    let p = corner.spec();
     Calculated {
         f_static: p.m1 * p.g,
         z0: corner.static_sinkage(),
@@ -216,7 +228,7 @@ impl Model for LunarRoverCorner {
             } else {
                 "right"
             },
-            run.corner().params().seed,
+            run.corner().spec().road.seed,
             c.y2_static,
             c.z0,
             c.f_static

@@ -20,6 +20,7 @@ mod block_cache;
 mod envelope;
 mod harmonic;
 mod rng;
+pub mod spec;
 mod time_filter;
 mod welch;
 
@@ -27,6 +28,7 @@ pub use ar1::{Ar1Road, MAX_NODE};
 pub use envelope::WheelEnvelope;
 pub use harmonic::{HARMONIC_N_MAX, HARMONIC_N_MIN, HarmonicRoad};
 pub use rng::{gaussian, uniform};
+pub use spec::RoadSpec;
 pub use time_filter::TimeFilterRoad;
 pub use welch::welch_psd;
 

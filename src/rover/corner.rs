@@ -18,9 +18,11 @@
 //! wheelbase for a rear wheel, which so crosses the front wheel's road a wheelbase later).
 //! The right track is the same spectrum from the seed `seed + RIGHT_SEED_OFFSET`.
 
-use crate::contact::{Contact, ContactForce, WheelState};
-use crate::error::SimError;
-use crate::params::{ContactModel, Params, RoadMethod};
+use crate::contact::{Contact, ContactForce, ContactSpec, WheelState};
+use crate::error::{ParamError, SimError};
+use crate::params::{ContactModel, RoadMethod};
+use crate::road::RoadSpec;
+use crate::suspension::Suspension;
 use crate::terrain::{Terrain, TimeGrid};
 
 /// Seed offset of the right track: its road is the left track's spectrum from another seed
@@ -44,6 +46,43 @@ impl Track {
             Track::Right => seed.wrapping_add(RIGHT_SEED_OFFSET),
         }
     }
+
+    /// This track's road of the vehicle's `road`.
+    pub fn road(self, road: &RoadSpec) -> RoadSpec {
+        road.with_seed(self.seed(road.seed))
+    }
+}
+
+/// What a corner is made of.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CornerSpec {
+    /// The corner's static share of the sprung mass, kg.
+    pub m1: f64,
+    /// Gravitational acceleration, m/s^2.
+    pub g: f64,
+    /// The suspension.
+    pub suspension: Suspension,
+    /// The wheel and its contact with the ground.
+    pub contact: ContactSpec,
+    /// The road of the left track (the right track's is [`Track::road`]).
+    pub road: RoadSpec,
+    /// The vehicle's reference point's start position, m.
+    pub x_start: f64,
+    /// Largest integration step, s.
+    pub h_max: f64,
+}
+
+impl CornerSpec {
+    /// The rules of its contact and of its road (the ranges of each value are its table's).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.contact.validate()?;
+        self.road.validate()
+    }
+
+    /// The wheel's static contact load `(m1 + m2)*g`, N.
+    pub fn static_load(&self) -> f64 {
+        (self.m1 + self.contact.wheel.m2) * self.g
+    }
 }
 
 /// What one evaluation of the wheel gives.
@@ -61,7 +100,8 @@ pub struct WheelEvaluation {
 /// A corner's wheel, suspension and terrain.
 #[derive(Clone, Debug)]
 pub struct Corner {
-    params: Params,
+    /// What it is made of (with its track's road).
+    spec: CornerSpec,
     x_offset: f64,
     contact: Contact,
     terrain: Terrain,
@@ -75,22 +115,21 @@ pub struct Corner {
 }
 
 impl Corner {
-    /// The corner of `params` (the quarter car's; `m1` is the corner's static share of the
-    /// sprung mass, `x_start` the vehicle's start position) at `x_offset` m from the
-    /// vehicle's reference point on `track`, set up at its static equilibrium under the start
-    /// inputs (`q_ext` m: the external road height with road method `External`; `slip`: the
-    /// wheel slip, which the Wong-Reece load laws' sinkage depends on). The hysteretic soil and the time
-    /// filter road are refused: the first keeps a node memory per wheel that the rover's
-    /// corners would not share, the second draws white noise per time step.
+    /// The corner of `spec` at `x_offset` m from the vehicle's reference point on `track`,
+    /// set up at its static equilibrium under the start inputs (`q_ext` m: the external road
+    /// height with road method `External`; `slip`: the wheel slip, which the Wong-Reece load
+    /// laws' sinkage depends on). The hysteretic soil and the time filter road are refused:
+    /// the first keeps a node memory per wheel that the rover's corners would not share, the
+    /// second draws white noise per time step.
     pub fn new(
-        params: &Params,
+        spec: &CornerSpec,
         x_offset: f64,
         track: Track,
         (q_ext, slip): (f64, f64),
     ) -> Result<Corner, SimError> {
-        params.validate()?;
-        if params.contact_model == ContactModel::SoilHysteretic
-            || params.road_method == RoadMethod::TimeFilter
+        spec.validate()?;
+        if spec.contact.model == ContactModel::SoilHysteretic
+            || spec.road.method == RoadMethod::TimeFilter
         {
             return Err(SimError::Unsupported(
                 "a rover corner provides the rigid and soil contacts on the ar1, harmonic and external roads"
@@ -107,23 +146,23 @@ impl Corner {
                 "x_offset = {x_offset} (allowed: finite)"
             )));
         }
-        let params = Params {
-            seed: track.seed(params.seed),
-            ..params.clone()
+        let spec = CornerSpec {
+            road: track.road(&spec.road),
+            ..*spec
         };
-        let rigid = params.contact_model == ContactModel::Rigid;
+        let rigid = spec.contact.model == ContactModel::Rigid;
         let mut corner = Corner {
-            contact: Contact::new(&params),
-            terrain: Terrain::new(&params, q_ext, rigid),
+            contact: Contact::new(&spec.contact)?,
+            terrain: Terrain::new(&spec.road, spec.contact.wheel.r, q_ext, rigid),
             grid: TimeGrid {
                 t0: 0.0,
-                h: params.h_max,
+                h: spec.h_max,
             },
             x_offset,
             static_height: 0.0,
             static_sinkage: 0.0,
             start_inputs: (q_ext, slip),
-            params,
+            spec,
         };
         (corner.static_height, corner.static_sinkage) = corner.settle()?;
         Ok(corner)
@@ -132,9 +171,8 @@ impl Corner {
     /// The wheel's static height at the start, the ground under it plus the radius less the
     /// sinkage under the corner's weight `(m1 + m2)*g`, and that sinkage, m.
     fn settle(&mut self) -> Result<(f64, f64), SimError> {
-        let p = &self.params;
         let load = self.static_load();
-        let x = self.wheel_position(p.x_start);
+        let x = self.wheel_position(self.spec.x_start);
         let (height, z0) = match &self.contact {
             Contact::Rigid { kt, .. } => {
                 let g = self.terrain.rigid_surface(x, 0.0, 0.0, &self.grid);
@@ -153,12 +191,12 @@ impl Corner {
                 ));
             }
         };
-        Ok((height + p.r - z0, z0))
+        Ok((height + self.spec.contact.wheel.r - z0, z0))
     }
 
-    /// The quarter car's parameters of this corner (with its track's seed).
-    pub fn params(&self) -> &Params {
-        &self.params
+    /// What this corner is made of (with its track's road).
+    pub fn spec(&self) -> &CornerSpec {
+        &self.spec
     }
 
     /// The wheel's static height, m.
@@ -180,7 +218,7 @@ impl Corner {
 
     /// The wheel's static contact load `(m1 + m2)*g`, N.
     pub fn static_load(&self) -> f64 {
-        (self.params.m1 + self.params.m2) * self.params.g
+        self.spec.static_load()
     }
 
     /// The wheel's distance along its track when the vehicle's reference point is at `x`, m.
@@ -191,8 +229,9 @@ impl Corner {
     /// The suspension force on the wheel (up, deviation from static) for the attachment
     /// point at (`z_a` m, `v_a` m/s) from static and the wheel at (`y2` m, `v2` m/s), N.
     pub fn suspension(&self, z_a: f64, v_a: f64, y2: f64, v2: f64) -> f64 {
-        let p = &self.params;
-        crate::suspension::force(p.k, p.c, self.static_height + z_a - y2, v_a - v2)
+        self.spec
+            .suspension
+            .force(self.static_height + z_a - y2, v_a - v2)
     }
 
     /// Suspension deflection from static (attachment point minus wheel: positive when the
@@ -223,10 +262,12 @@ impl Corner {
             s,
             t,
         };
-        let p = &self.params;
-        let contact = self.contact.force(p.r, &w, &mut self.terrain, &self.grid);
+        let wheel = self.spec.contact.wheel;
+        let contact = self
+            .contact
+            .force(wheel.r, &w, &mut self.terrain, &self.grid);
         WheelEvaluation {
-            acceleration: (suspension - self.static_load() + contact.fz) / p.m2,
+            acceleration: (suspension - self.static_load() + contact.fz) / wheel.m2,
             suspension,
             contact,
         }

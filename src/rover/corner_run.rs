@@ -6,6 +6,7 @@
 
 use super::corner::{Corner, WheelEvaluation};
 use crate::error::SimError;
+use crate::suspension::Suspension;
 
 /// Wheel-centre height, m.
 const Y2: usize = 0;
@@ -98,7 +99,7 @@ impl CornerRun {
         check_step(&corner)?;
         let mut x = [0.0; STATES];
         x[Y2] = corner.static_height();
-        x[X] = corner.params().x_start;
+        x[X] = corner.spec().x_start;
         Ok(CornerRun {
             corner,
             start,
@@ -190,7 +191,7 @@ impl CornerRun {
             s: 0.0,
         };
         trial
-            .advance(run.corner.params().h_max, &u)
+            .advance(run.corner.spec().h_max, &u)
             .map_err(|e| format!("a sub-step from it fails: {e}"))?;
         Ok(run)
     }
@@ -247,7 +248,7 @@ impl CornerRun {
         if !(h.is_finite() && h > 0.0) {
             return Err(SimError::Step(format!("step {h} s (allowed: finite, > 0)")));
         }
-        let h_max = self.corner.params().h_max;
+        let h_max = self.corner.spec().h_max;
         if h / h_max > MAX_SUBSTEPS {
             return Err(SimError::Step(format!(
                 "step {h} s needs {:.3e} sub-steps of at most h_max = {h_max} s (allowed: at most {MAX_SUBSTEPS:e})",
@@ -328,21 +329,23 @@ impl CornerRun {
 /// the undamped frequency `sqrt((k + k_contact)/m2)`. The classical RK4 is stable to
 /// `|lambda*h|` of about 2.8; the margin covers the soil's stiffness growing with the load.
 fn check_step(corner: &Corner) -> Result<(), SimError> {
-    let p = corner.params();
-    let (k_contact, c_contact) = match p.contact_model {
-        crate::params::ContactModel::Rigid => (p.kt, p.ct()),
+    let p = corner.spec();
+    let contact = &p.contact;
+    let (k_contact, c_contact) = match contact.model {
+        crate::params::ContactModel::Rigid => (contact.tyre.kt, contact.ct()),
         _ => {
-            let wheel = crate::contact::wheel_soil(p);
+            let wheel = crate::contact::wheel_soil(contact);
             let z0 = corner.static_sinkage();
             (
                 wheel
                     .vertical_load_and_stiffness(z0, corner.start_inputs().1)
                     .1,
-                p.c_s,
+                contact.soil.c_s,
             )
         }
     };
-    let lambda = (p.c + c_contact) / p.m2 + ((p.k + k_contact) / p.m2).sqrt();
+    let (Suspension { k, c }, m2) = (p.suspension, contact.wheel.m2);
+    let lambda = (c + c_contact) / m2 + ((k + k_contact) / m2).sqrt();
     let limit = 1.0 / lambda;
     if p.h_max > limit {
         return Err(SimError::Param(crate::error::ParamError::new(

@@ -21,7 +21,7 @@ fn held(z_a: f64, v_a: f64) -> CornerInputs {
 
 fn run(p: &Params, x_offset: f64, track: Track) -> CornerRun {
     CornerRun::start(
-        Corner::new(p, x_offset, track, (0.0, 0.0)).expect("corner"),
+        Corner::new(&p.corner(), x_offset, track, (0.0, 0.0)).expect("corner"),
         0.0,
     )
     .expect("run")
@@ -67,9 +67,9 @@ fn the_corner_starts_at_rest_with_no_force_on_the_chassis() {
                 assert!((now.wheel.contact.fz - load).abs() < 1e-9 * load, "{now:?}");
             } else {
                 // m2*a2 = Fz - load, and the contact's damping force is what moves it.
-                let p = r.corner().params();
+                let m2 = r.corner().spec().contact.wheel.m2;
                 assert!(
-                    (p.m2 * now.wheel.acceleration - (now.wheel.contact.fz - load)).abs() < 1e-9,
+                    (m2 * now.wheel.acceleration - (now.wheel.contact.fz - load)).abs() < 1e-9,
                     "{now:?}"
                 );
             }
@@ -112,10 +112,10 @@ fn the_rear_wheel_rolls_over_the_front_wheels_road_and_the_right_track_is_anothe
         ..Params::default()
     };
     let wheelbase = 2.29;
-    let mut front = Corner::new(&p, 0.0, Track::Left, (0.0, 0.0)).unwrap();
-    let mut rear = Corner::new(&p, -wheelbase, Track::Left, (0.0, 0.0)).unwrap();
-    let mut right = Corner::new(&p, 0.0, Track::Right, (0.0, 0.0)).unwrap();
-    assert_eq!(right.params().seed, p.seed + RIGHT_SEED_OFFSET);
+    let mut front = Corner::new(&p.corner(), 0.0, Track::Left, (0.0, 0.0)).unwrap();
+    let mut rear = Corner::new(&p.corner(), -wheelbase, Track::Left, (0.0, 0.0)).unwrap();
+    let mut right = Corner::new(&p.corner(), 0.0, Track::Right, (0.0, 0.0)).unwrap();
+    assert_eq!(right.spec().road.seed, p.seed + RIGHT_SEED_OFFSET);
     let (mut same, mut differ) = (0.0f64, 0.0f64);
     for k in 0..2000 {
         let x = 5.0 + k as f64 * 0.01;
@@ -162,9 +162,12 @@ fn an_h_max_too_long_for_rk4_is_refused_by_name() {
         h_max: 5e-3,
         ..Params::default()
     };
-    let e = CornerRun::start(Corner::new(&p, 0.0, Track::Left, (0.0, 0.0)).unwrap(), 0.0)
-        .unwrap_err()
-        .to_string();
+    let e = CornerRun::start(
+        Corner::new(&p.corner(), 0.0, Track::Left, (0.0, 0.0)).unwrap(),
+        0.0,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(
         e.contains("h_max = 0.005") && e.contains("h_max <= "),
         "{e}"
@@ -236,15 +239,23 @@ fn a_saved_corner_continues_bit_for_bit_and_a_forged_one_is_refused() {
 
 #[test]
 fn the_tables_shared_rows_bind_the_quarter_cars_values() {
-    let c = CornerParams::default().quarter_car();
-    let q = Params::default();
+    // The corner's wheel, suspension, contact and masses default to the quarter car's; its
+    // road is the class C road on ar1 (the quarter car's default road is rougher) and it
+    // has no hysteretic soil.
+    let c = CornerParams::default().spec();
+    let q = Params::default().corner();
+    assert_eq!((c.m1, c.g, c.suspension), (q.m1, q.g, q.suspension));
+    assert_eq!(c.contact.nodes, None);
     assert_eq!(
-        (c.r, c.b, c.m2, c.g, c.kc, c.kphi),
-        (q.r, q.b, q.m2, q.g, q.kc, q.kphi)
+        c.contact,
+        crate::contact::ContactSpec {
+            nodes: None,
+            ..q.contact
+        }
     );
-    assert_eq!((c.k, c.c, c.m1), (q.k, q.c, q.m1));
-    assert_eq!(c.road_class, crate::road::RoadClass::C);
-    assert_eq!(c.road_method, crate::params::RoadMethod::Ar1);
+    let class_c = crate::road::RoadSpectrum::iso(crate::road::RoadClass::C, c.road.spectrum.n00);
+    assert_eq!(Some(c.road.spectrum), class_c);
+    assert_eq!(c.road.method, crate::params::RoadMethod::Ar1);
 }
 
 #[test]
@@ -309,7 +320,7 @@ fn a_restored_run_must_be_one_the_corner_can_be_in() {
         h_max: 5e-3,
         ..Params::default()
     };
-    let c = Corner::new(&rigid, 0.0, Track::Left, (0.0, 0.0)).unwrap();
+    let c = Corner::new(&rigid.corner(), 0.0, Track::Left, (0.0, 0.0)).unwrap();
     let e = CornerRun::restore(c, 0.0, 1.0, x, peaks).unwrap_err();
     assert!(e.contains("h_max = 0.005"), "{e}");
 }

@@ -25,9 +25,8 @@ pub mod rk4;
 pub mod system;
 
 use crate::error::SimError;
-use crate::params::Params;
 use body::{Body, BodyState};
-use corner::{Corner, Track};
+use corner::{Corner, CornerSpec, Track};
 
 pub use body::CORNERS;
 
@@ -43,9 +42,10 @@ pub enum Tracks {
 /// The rover's parameters.
 #[derive(Clone, Debug)]
 pub struct RoverParams {
-    /// The corners' wheel, suspension, soil and road (its `m1` is replaced by a quarter of the
-    /// body's mass, its `x_start` is the front axle's start position).
-    pub corner: Params,
+    /// The corners' wheel, suspension, contact and road (its `m1` is replaced by a quarter of
+    /// the body's mass, its `x_start` is the front axle's start position), its values within
+    /// the ranges of the table it came from.
+    pub corner: CornerSpec,
     /// The body.
     pub body: Body,
     /// Left and right tracks.
@@ -57,10 +57,10 @@ pub struct RoverParams {
 }
 
 impl RoverParams {
-    /// The rover whose every corner is the quarter car of `corner` on the decoupled body of
-    /// [`Body::decoupled`] with four times its m1: each corner moves as its quarter car when
-    /// the left and right roads are the same.
-    pub fn decoupled(corner: Params, tracks: Tracks) -> RoverParams {
+    /// The rover whose every corner is `corner` on the decoupled body of [`Body::decoupled`]
+    /// with four times its m1: each corner moves as its quarter car when the left and right
+    /// roads are the same.
+    pub fn decoupled(corner: CornerSpec, tracks: Tracks) -> RoverParams {
         RoverParams {
             body: Body {
                 mass: 4.0 * corner.m1,
@@ -74,11 +74,11 @@ impl RoverParams {
         }
     }
 
-    /// The quarter car's parameters of corner `i` (its share of the body as m1).
-    pub fn corner_params(&self) -> Params {
-        Params {
+    /// Every corner of the rover (its share of the body as m1).
+    pub fn corner_spec(&self) -> CornerSpec {
+        CornerSpec {
             m1: self.body.mass / 4.0,
-            ..self.corner.clone()
+            ..self.corner
         }
     }
 
@@ -147,8 +147,8 @@ impl Rover {
                 params.speed, params.slip
             )));
         }
-        let p = params.corner_params();
-        if p.road_method == crate::params::RoadMethod::External {
+        let p = params.corner_spec();
+        if p.road.method == crate::params::RoadMethod::External {
             return Err(SimError::Unsupported(
                 "the monolithic rover has no road input: its roads are ar1 or harmonic".into(),
             ));

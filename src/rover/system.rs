@@ -90,7 +90,7 @@ impl RoverSetup {
     pub fn monolithic(&self) -> RoverParams {
         let inputs = crate::model_description::rover_corner::Inputs::default();
         RoverParams {
-            corner: self.corner_params(0).quarter_car(),
+            corner: self.corner_params(0).spec(),
             body: self.body(),
             tracks: Tracks::Independent,
             speed: inputs.v,
@@ -219,13 +219,8 @@ mod tests {
                 track == super::super::corner::Track::Right,
                 "{name}"
             );
-            // The corner's quarter car is the monolithic rover's, but for its place.
-            let q = p.quarter_car();
-            assert_eq!(
-                format!("{q:?}"),
-                format!("{:?}", mono.corner_params()),
-                "{name}"
-            );
+            // The corner is the monolithic rover's, but for its place.
+            assert_eq!(p.spec(), mono.corner_spec(), "{name}");
             for (n, v) in &b {
                 let j = CORNER_TABLE
                     .variables

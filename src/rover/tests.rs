@@ -2,7 +2,7 @@
 //! its corners against the quarter car where the body decouples them.
 
 use super::*;
-use crate::params::ContactModel;
+use crate::params::{ContactModel, Params};
 use crate::simulation::Simulation;
 
 fn derivatives_at_start(r: &mut Rover) -> RoverState {
@@ -19,7 +19,8 @@ fn the_start_is_a_static_equilibrium_on_four_different_roads() {
             contact_model: contact,
             ..Params::default()
         };
-        let mut r = Rover::start(RoverParams::decoupled(p, Tracks::Independent)).expect("start");
+        let mut r =
+            Rover::start(RoverParams::decoupled(p.corner(), Tracks::Independent)).expect("start");
         let dx = derivatives_at_start(&mut r);
         // The body at rest, every suspension force zero (each corner is set up at its own
         // static equilibrium). The rigid contact's damper sees the road's rate under the
@@ -49,8 +50,11 @@ fn the_start_is_a_static_equilibrium_on_four_different_roads() {
 
 #[test]
 fn identical_tracks_give_no_roll() {
-    let mut r =
-        Rover::start(RoverParams::decoupled(Params::default(), Tracks::Identical)).expect("start");
+    let mut r = Rover::start(RoverParams::decoupled(
+        Params::default().corner(),
+        Tracks::Identical,
+    ))
+    .expect("start");
     for _ in 0..20_000 {
         r.step(1e-4);
     }
@@ -70,7 +74,7 @@ fn each_corner_is_its_quarter_car_when_the_body_decouples_them() {
         x_start: 10.0,
         ..Params::default()
     };
-    let rover = RoverParams::decoupled(p.clone(), Tracks::Identical);
+    let rover = RoverParams::decoupled(p.corner(), Tracks::Identical);
     let mut r = Rover::start(rover.clone()).expect("start");
     let quarter = |x0: f64| {
         Simulation::new(&Params {
@@ -119,8 +123,8 @@ fn unsupported_configurations_are_refused() {
         contact_model: ContactModel::SoilHysteretic,
         ..Params::default()
     };
-    assert!(Rover::start(RoverParams::decoupled(hyst, Tracks::Identical)).is_err());
-    let mut bad = RoverParams::decoupled(Params::default(), Tracks::Identical);
+    assert!(Rover::start(RoverParams::decoupled(hyst.corner(), Tracks::Identical)).is_err());
+    let mut bad = RoverParams::decoupled(Params::default().corner(), Tracks::Identical);
     bad.body.roll_inertia = 0.0;
     let e = Rover::start(bad).unwrap_err().to_string();
     assert!(e.contains("I_roll = 0"), "{e}");

@@ -119,12 +119,13 @@ impl Simulation {
             h: params.h_max,
         };
         let mut terrain = Terrain::new(
-            params,
+            &params.road(),
+            params.r,
             inputs.q_ext,
             params.contact_model == ContactModel::Rigid,
         );
         terrain.prepare(t0, inputs.v, &grid);
-        let mut contact = Contact::new(params);
+        let mut contact = Contact::new(&params.contact())?;
         let running = RunningRms::new(params.rms_window, params.h_max)
             .map_err(|m| SimError::Step(format!("rms_window: {m}")))?;
 

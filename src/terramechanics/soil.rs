@@ -114,6 +114,12 @@ impl SoilPreset {
             shear_modulus,
         })
     }
+
+    /// The soil in effect: this preset's values with the `explicit` soil's shear modulus, or
+    /// the `explicit` soil itself for `Custom`.
+    pub fn resolve(self, explicit: Soil) -> Soil {
+        self.soil(explicit.shear_modulus).unwrap_or(explicit)
+    }
 }
 
 #[cfg(test)]
