@@ -55,7 +55,7 @@ mod tests {
     #[test]
     fn the_first_value_that_is_not_finite_is_named_with_its_context() {
         let mut o = Outputs {
-            distance: 1.0,
+            x: 1.0,
             q: 0.0,
             q_rate: 0.0,
         };

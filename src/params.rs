@@ -102,7 +102,7 @@ impl Params {
             suspension: self.suspension(),
             contact: self.contact(),
             road: self.road(),
-            x_start: self.x_start,
+            x0: self.x0,
             h_max: self.h_max,
         }
     }

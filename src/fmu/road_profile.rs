@@ -63,7 +63,7 @@ impl Run {
     fn outputs(road: &mut ProfileRoad, params: &Params, x: f64, v: f64) -> Result<Outputs, String> {
         let (q, slope) = road.height_and_slope(x + params.x_offset, params.dx_road);
         let o = Outputs {
-            distance: x,
+            x,
             q,
             q_rate: slope * v,
         };
@@ -272,14 +272,11 @@ mod tests {
                 src.do_step(t, 1e-2).expect("step");
                 let o = src.outputs().expect("outputs");
                 let x = (k + 1) as f64 * 1e-2 * Inputs::default().v;
-                assert_eq!(
-                    o.distance.to_bits(),
-                    (src.run.as_ref().unwrap().x).to_bits()
-                );
-                assert!((o.distance - x).abs() < 1e-12);
+                assert_eq!(o.x.to_bits(), (src.run.as_ref().unwrap().x).to_bits());
+                assert!((o.x - x).abs() < 1e-12);
                 assert_eq!(
                     o.q.to_bits(),
-                    theirs.height(o.distance - 2.5).to_bits(),
+                    theirs.height(o.x - 2.5).to_bits(),
                     "{method:?} at {k}"
                 );
             }

@@ -67,9 +67,9 @@ impl Model for LunarRoverChassis {
         self.run = Some(Run { chassis, outputs });
         Ok(format!(
             "initialised at rest: M = {} kg, I_pitch = {} kg.m2, I_roll = {} kg.m2, wheelbase {} m, track {} m, seats at x = {} m, y = +-{} m; force prediction k_coupling = {} N/m, c_coupling = {} N.s/m; RK4 at h_max = {} s (fastest mode {:.4e} 1/s)",
-            p.mass,
-            p.pitch_inertia,
-            p.roll_inertia,
+            p.m,
+            p.i_pitch,
+            p.i_roll,
             p.wheelbase,
             p.track,
             p.x_seat,

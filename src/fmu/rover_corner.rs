@@ -72,7 +72,7 @@ impl Params {
                 seed: self.seed,
                 dx_road: self.dx_road,
             },
-            x_start: self.x_start,
+            x0: self.x0,
             h_max: self.h_max,
         }
     }
@@ -132,12 +132,12 @@ fn outputs_of(run: &mut CornerRun, inputs: &Inputs) -> Result<Outputs, String> {
     let m = run.metrics();
     let x = run.state();
     let o = Outputs {
-        force: now.force,
+        f: now.force,
         y2: x[0],
         v2: x[1],
         a2: now.wheel.acceleration,
         d: now.deflection,
-        distance: run.corner().wheel_position(x[2]),
+        x: run.corner().wheel_position(x[2]),
         q: now.wheel.contact.ground,
         z: now.wheel.contact.sinkage,
         fz: now.wheel.contact.fz,
@@ -391,7 +391,7 @@ impl Model for LunarRoverCorner {
                 let elapsed = t - experiment.start;
                 crate::reach::check_travelled(
                     "distance travelled",
-                    x[2] - model.params.x_start,
+                    x[2] - model.params.x0,
                     elapsed,
                 )?;
                 let mut run = CornerRun::restore(corner, experiment.start, t, x, peaks)?;

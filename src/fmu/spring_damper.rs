@@ -101,7 +101,7 @@ impl Model for SpringDamper {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        let force = self.inputs.force;
+        let force = self.inputs.f;
         let run = self.run.as_mut().ok_or("no run (internal error)")?;
         let motion = run.oscillator.advance(run.motion, force, h)?;
         outputs(motion)?;
@@ -140,7 +140,7 @@ impl Model for SpringDamper {
 
     fn save(&self, w: &mut ByteWriter) {
         table_params::save(&self.params, w);
-        w.f64(self.inputs.force);
+        w.f64(self.inputs.f);
         match &self.run {
             Some(run) => {
                 w.u32(1);
@@ -158,7 +158,7 @@ impl Model for SpringDamper {
         _running: bool,
     ) -> Result<Self, String> {
         let params: Params = table_params::load(r)?;
-        let inputs = Inputs { force: r.f64()? };
+        let inputs = Inputs { f: r.f64()? };
         inputs.check_declared_ranges().map_err(|e| e.to_string())?;
         let mut model = SpringDamper {
             params,

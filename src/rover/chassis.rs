@@ -118,9 +118,9 @@ impl Params {
     /// The rigid body of these parameters, kg, kg*m^2, m.
     pub fn body(&self) -> Body {
         Body {
-            mass: self.mass,
-            pitch_inertia: self.pitch_inertia,
-            roll_inertia: self.roll_inertia,
+            mass: self.m,
+            pitch_inertia: self.i_pitch,
+            roll_inertia: self.i_roll,
             wheelbase: self.wheelbase,
             track: self.track,
         }

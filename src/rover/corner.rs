@@ -67,7 +67,7 @@ pub struct CornerSpec {
     /// The road of the left track (the right track's is [`Track::road`]).
     pub road: RoadSpec,
     /// The vehicle's reference point's start position, m.
-    pub x_start: f64,
+    pub x0: f64,
     /// Largest integration step, s.
     pub h_max: f64,
 }
@@ -172,7 +172,7 @@ impl Corner {
     /// sinkage under the corner's weight `(m1 + m2)*g`, and that sinkage, m.
     fn settle(&mut self) -> Result<(f64, f64), SimError> {
         let load = self.static_load();
-        let x = self.wheel_position(self.spec.x_start);
+        let x = self.wheel_position(self.spec.x0);
         let (height, z0) = match &self.contact {
             Contact::Rigid { kt, .. } => {
                 let g = self.terrain.rigid_surface(x, 0.0, 0.0, &self.grid);

@@ -93,13 +93,13 @@ pub struct CornerRun {
 
 impl CornerRun {
     /// The corner at rest at its static equilibrium at time `start`, the vehicle's reference
-    /// point at the parameters' `x_start`. Refuses an `h_max` too long for the explicit
+    /// point at the spec's `x0`. Refuses an `h_max` too long for the explicit
     /// integration of the wheel on its suspension and contact.
     pub fn start(corner: Corner, start: f64) -> Result<CornerRun, SimError> {
         check_step(&corner)?;
         let mut x = [0.0; STATES];
         x[Y2] = corner.static_height();
-        x[X] = corner.spec().x_start;
+        x[X] = corner.spec().x0;
         Ok(CornerRun {
             corner,
             start,

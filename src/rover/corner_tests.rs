@@ -108,7 +108,7 @@ fn a_lifted_attachment_settles_where_suspension_and_contact_balance() {
 #[test]
 fn the_rear_wheel_rolls_over_the_front_wheels_road_and_the_right_track_is_another() {
     let p = Params {
-        x_start: 5.0,
+        x0: 5.0,
         ..Params::default()
     };
     let wheelbase = 2.29;

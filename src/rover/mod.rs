@@ -43,7 +43,7 @@ pub enum Tracks {
 #[derive(Clone, Debug)]
 pub struct RoverParams {
     /// The corners' wheel, suspension, contact and road (its `m1` is replaced by a quarter of
-    /// the body's mass, its `x_start` is the front axle's start position), its values within
+    /// the body's mass, its `x0` is the front axle's start position), its values within
     /// the ranges of the table it came from.
     pub corner: CornerSpec,
     /// The body.
@@ -135,7 +135,7 @@ pub fn body_state(x: &RoverState) -> BodyState {
 }
 
 impl Rover {
-    /// The rover at static equilibrium at t = 0 with the front axle at `corner.x_start`.
+    /// The rover at static equilibrium at t = 0 with the front axle at `corner.x0`.
     pub fn start(params: RoverParams) -> Result<Rover, SimError> {
         params
             .body
@@ -162,7 +162,7 @@ impl Rover {
         for (i, c) in corners.iter().enumerate() {
             x[WHEELS + 2 * i] = c.static_height();
         }
-        x[X] = p.x_start;
+        x[X] = p.x0;
         Ok(Rover {
             params,
             corners,

@@ -60,8 +60,8 @@ impl RoverSetup {
     pub fn decoupled(&self) -> RoverSetup {
         let b = self.body().decoupled();
         let mut s = self.clone();
-        s.chassis.pitch_inertia = b.pitch_inertia;
-        s.chassis.roll_inertia = b.roll_inertia;
+        s.chassis.i_pitch = b.pitch_inertia;
+        s.chassis.i_roll = b.roll_inertia;
         s
     }
 

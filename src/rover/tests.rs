@@ -71,14 +71,14 @@ fn each_corner_is_its_quarter_car_when_the_body_decouples_them() {
     // at X0, the rear ones as the quarter car a wheelbase behind (X0 - 2.29 m): the rear wheel
     // sees the front wheel's road delayed by wheelbase / v.
     let p = Params {
-        x_start: 10.0,
+        x0: 10.0,
         ..Params::default()
     };
     let rover = RoverParams::decoupled(p.corner(), Tracks::Identical);
     let mut r = Rover::start(rover.clone()).expect("start");
     let quarter = |x0: f64| {
         Simulation::new(&Params {
-            x_start: x0,
+            x0,
             m1: rover.body.mass / 4.0,
             h_max: 1e-4,
             ..p.clone()

@@ -144,7 +144,7 @@ impl Simulation {
     /// back by `REACH_MARGIN` to what the speed limit reaches, plus the margin (a solver's
     /// trial states and a time set after the states stay far inside).
     pub fn reachable_distance(&self) -> (f64, f64) {
-        let x0 = self.params.x_start;
+        let x0 = self.params.x0;
         let elapsed = (self.t - self.grid.t0).max(0.0);
         (
             x0 - REACH_MARGIN,

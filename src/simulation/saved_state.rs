@@ -236,7 +236,7 @@ impl Simulation {
         }
         let x = &self.xs[self.cur & 1];
         let distance = x[dynamics::X];
-        let x0 = self.params.x_start;
+        let x0 = self.params.x0;
         crate::reach::check_travelled("X - X0", distance - x0, elapsed)
             .map_err(|e| format!("{e}, with X = {distance} m and X0 = {x0} m"))?;
         for (i, v) in x.iter().enumerate().skip(dynamics::I_AW2) {

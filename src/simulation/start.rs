@@ -138,15 +138,15 @@ impl Simulation {
                 inputs.f_ext, coef.weight
             )));
         }
-        let x_start = params.x_start;
+        let x0 = params.x0;
         let (y2, z0, k_soil, c_soil) = match &mut contact {
             Contact::Rigid { kt, ct } => {
-                let g = terrain.rigid_surface(x_start, inputs.v, t0, &grid);
+                let g = terrain.rigid_surface(x0, inputs.v, t0, &grid);
                 let z0 = load / *kt;
                 (g.height + params.r - z0, z0, *kt, *ct)
             }
             Contact::Soil { wheel, c_s } => {
-                let g = terrain.ground(x_start, inputs.v, t0, &grid);
+                let g = terrain.ground(x0, inputs.v, t0, &grid);
                 let z0 = wheel
                     .static_sinkage(load, inputs.s)
                     .map_err(SimError::Equilibrium)?;
@@ -156,16 +156,12 @@ impl Simulation {
             Contact::Hysteretic { soil, c_s } => {
                 let offset = terrain.offset(t0, &grid);
                 let (y2, z0) = soil
-                    .settle(x_start, params.r, load, offset, &mut |xi| {
-                        terrain.surface(xi)
-                    })
+                    .settle(x0, params.r, load, offset, &mut |xi| terrain.surface(xi))
                     .map_err(SimError::Equilibrium)?;
                 // Linearised stiffness: a small further (virgin) sinkage of the settled state.
                 let dz = (z0 * 1e-4).max(1e-9);
-                let f0 = soil.forces(x_start, y2, params.r, offset).vertical_load;
-                let f1 = soil
-                    .forces(x_start, y2 - dz, params.r, offset)
-                    .vertical_load;
+                let f0 = soil.forces(x0, y2, params.r, offset).vertical_load;
+                let f1 = soil.forces(x0, y2 - dz, params.r, offset).vertical_load;
                 (y2, z0, (f1 - f0) / dz, *c_s)
             }
         };
@@ -174,7 +170,7 @@ impl Simulation {
         let mut x = [0.0; NS];
         x[dynamics::Y2] = y2;
         x[dynamics::Y1] = y2 + d_static;
-        x[dynamics::X] = x_start;
+        x[dynamics::X] = x0;
         let mut sim = Simulation {
             params: params.clone(),
             coef,
@@ -196,7 +192,7 @@ impl Simulation {
                 dynamics::damper_rate(&coef),
                 [1.0, FAST_CONTACT_STEP].map(|f| f * params.h_max),
             ),
-            anchor: (t0, x_start),
+            anchor: (t0, x0),
             grid_position: (grid, f64::NAN, 0),
             steps: 0,
             modes: SuspensionModes::new(&coef, dynamics::damper_rate(&coef)),

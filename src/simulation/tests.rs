@@ -108,7 +108,7 @@ fn a_wheel_started_at_x0_rolls_the_road_from_there() {
             ..Params::default()
         };
         let rear = Params {
-            x_start: -2.5,
+            x0: -2.5,
             ..front.clone()
         };
         let inputs = Inputs {

@@ -66,7 +66,7 @@ pub const VARIABLES: &[Variable] = &[
     Variable::par_real("n00", "1/m", 0.011, "Road lower cut-off spatial frequency, cycle/m (at most half the ISO 8608 reference 0.1)").min(1e-4).max(0.05),
     Variable::par_real("x_offset", "m", 0.0, "Position of the wheel on the road ahead of the reference point (negative behind it, e.g. minus the wheelbase for a rear wheel)").min(-1e4).max(1e4),
     Variable::input_real("v", "m/s", 2.7777777777777777, "Forward speed").display("km/h").min(0.0).max(30.0),
-    Variable::output_real("X", "m", "Distance travelled by the reference point").depends_on(&[]).field("distance"),
+    Variable::output_real("X", "m", "Distance travelled by the reference point").depends_on(&[]).field("x"),
     Variable::output_real("q", "m", "Road height at the wheel, at X + x_offset").display("mm").depends_on(&[]),
     Variable::output_real("q_rate", "m/s", "Rate of change of q seen by the moving wheel, dq/dX * v").depends_on(&["v"]),
 ];

@@ -75,9 +75,9 @@ const FORCES: &[&str] = &["F_FL", "F_FR", "F_RL", "F_RR"];
 pub const VARIABLES: &[Variable] = &[
     Variable::independent("time", "s", "Simulation time"),
     // parameters (the Apollo LRV-class body of lunar_rover::rover::body)
-    Variable::par_real("M", "kg", 600.0, "Sprung (body) mass, kg: the loaded LRV (650-700 kg with two crew) less four 15 kg wheels").min(1.0).max(1e5).field("mass"),
-    Variable::par_real("I_pitch", "kg.m2", 300.0, "Pitch moment of inertia about the centre of gravity, kg.m2 (an estimate: no published value)").min(0.1).max(1e6).field("pitch_inertia"),
-    Variable::par_real("I_roll", "kg.m2", 85.0, "Roll moment of inertia about the centre of gravity, kg.m2 (an estimate: no published value)").min(0.1).max(1e6).field("roll_inertia"),
+    Variable::par_real("M", "kg", 600.0, "Sprung (body) mass, kg: the loaded LRV (650-700 kg with two crew) less four 15 kg wheels").min(1.0).max(1e5).field("m"),
+    Variable::par_real("I_pitch", "kg.m2", 300.0, "Pitch moment of inertia about the centre of gravity, kg.m2 (an estimate: no published value)").min(0.1).max(1e6).field("i_pitch"),
+    Variable::par_real("I_roll", "kg.m2", 85.0, "Roll moment of inertia about the centre of gravity, kg.m2 (an estimate: no published value)").min(0.1).max(1e6).field("i_roll"),
     Variable::par_real("wheelbase", "m", 2.29, "Wheelbase, m (LRV: 7.5 ft); the axles at +-wheelbase/2 from the centre of gravity").min(0.1).max(20.0),
     Variable::par_real("track", "m", 1.83, "Track, wheel centre to wheel centre, m (LRV: 6 ft); the sides at +-track/2").min(0.1).max(20.0),
     Variable::par_real("x_seat", "m", -0.15, "Crew seat position from the centre of gravity, forward positive, m (an estimate; |x_seat| <= wheelbase/2)").min(-10.0).max(10.0),

@@ -62,7 +62,7 @@ pub const VARIABLES: &[Variable] = &[
     Variable::par_real("k", "N/m", 100.0, "Spring stiffness").min(0.0).max(1e6),
     Variable::par_real("c", "N.s/m", 2.0, "Damping coefficient").min(0.0).max(1e6),
     Variable::par_real("x0", "m", 0.1, "Initial position (the spring's rest position is 0)").display("mm").min(-1e3).max(1e3),
-    Variable::input_real("F", "N", 0.0, "Force on the mass, up").min(-1e6).max(1e6).field("force"),
+    Variable::input_real("F", "N", 0.0, "Force on the mass, up").min(-1e6).max(1e6).field("f"),
     Variable::output_real("x", "m", "Position of the mass").display("mm").depends_on(&[]),
     Variable::output_real("v", "m/s", "Velocity of the mass").depends_on(&[]),
 ];

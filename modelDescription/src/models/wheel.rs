@@ -179,7 +179,7 @@ pub mod row {
     pub const SEED: Variable = Variable::par_int("seed", 1, "Road random seed");
     /// The row `X0`.
     #[rustfmt::skip]
-    pub const X_START: Variable = Variable::par_real("X0", "m", 0.0, "Position along the road at the start, where X starts (e.g. minus the wheelbase for a rear wheel on the front wheel's road)").min(-1e4).max(1e4).field("x_start");
+    pub const X_START: Variable = Variable::par_real("X0", "m", 0.0, "Position along the road at the start, where X starts (e.g. minus the wheelbase for a rear wheel on the front wheel's road)").min(-1e4).max(1e4).field("x0");
     /// The row `Gd_n0`.
     #[rustfmt::skip]
     pub const GD_N0: Variable = Variable::par_real("Gd_n0", "m3", 4.096e-3, "Gd(n0) for road_class = custom").min(1e-9).max(1.0).field("gd_n0");

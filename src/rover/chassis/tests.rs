@@ -623,7 +623,7 @@ fn parameters_are_refused_with_name_value_and_range() {
         ),
         (
             Params {
-                roll_inertia: 0.1,
+                i_roll: 0.1,
                 ..Params::default()
             },
             "h_max = 0.0001 is out of range (allowed: h_max <= 1.298e-5 s",
