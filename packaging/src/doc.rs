@@ -247,6 +247,24 @@ at a relative tolerance of 1e-8 agrees with Co-Simulation at <code>h_max</code> 
 2.5e-5 of the peak-to-peak).</p>
 <div class="plot">
 {svg}</div>
+<h3>An input that varies in time, in Model Exchange</h3>
+<p>In Model Exchange an input is part of the ODE: the solver must see it wherever it evaluates
+the derivatives. fmpy's <code>simulate_fmu</code> sets a table input only at the output points
+and at the ends of CVode's steps, which grow to (stop_time - start_time)/50 (0.2 s for a 10 s
+run): a shorter feature of the input, such as a bump fed through <code>q_ext</code>, is stepped
+over or seen late. On a 50 mm, 0.5 m bump at 10 km/h (1 ms samples, 10 s) the body's motion is
+then wrong by 67 % of its peak-to-peak at 1 ms output points, and the bump is missed altogether
+at fmpy's default output interval. Make every sample an input event (fmpy takes a repeated time
+as one: it stops the solver there and applies the input) and tighten the tolerance:</p>
+<pre>t, q = np.repeat(t, 2), np.repeat(q, 2)   # every sample of q_ext an input event
+signal = np.array(list(zip(t, q)), dtype=[("time", np.float64), ("q_ext", np.float64)])
+simulate_fmu("{id}.fmu", fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-7,
+             start_values={{"road_method": 4}}, input=signal, output_interval=1e-3)</pre>
+<p>On that bump this agrees with Co-Simulation at <code>h_max</code> = 0.1 ms within 1.4e-4 of
+the peak-to-peak of <code>y1</code>. A master that sets its inputs before every evaluation of
+the derivatives needs nothing of this. In Co-Simulation the FMU holds each input over a
+communication step (or follows its time derivatives, <code>fmi2SetRealInputDerivatives</code>):
+choose a communication step no longer than the input's sample spacing.</p>
 "#,
         id = esc(md::MODEL_IDENTIFIER),
         step = me.step,

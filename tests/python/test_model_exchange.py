@@ -173,3 +173,50 @@ def test_external_road_runs_in_me(simulate):
     d = _rel(me, cs, "y2")
     print(f"external road: max |ME - CS| / ptp of y2 {d:.2e}")
     assert d <= 1e-2, f"external road: y2 of ME and CS differ by {d:.3e} of peak-to-peak"
+
+
+def _bump(x):
+    """The 50 mm high, 0.5 m long half-sine bump 0.5 m down the road: height m at distance x m."""
+    return np.where((x > 0.5) & (x < 1.0), 0.05 * np.sin(np.pi * (x - 0.5) / 0.5), 0.0)
+
+
+def _q_ext_table(t, v, repeat_rows):
+    """The bump under the wheel at speed v m/s, as fmpy's input table at times t; with
+    repeat_rows every row twice (fmpy takes a repeated time as an input event)."""
+    q = _bump(v * t)
+    if repeat_rows:
+        t, q = np.repeat(t, 2), np.repeat(q, 2)
+    return np.array(list(zip(t, q)), dtype=[("time", np.float64), ("q_ext", np.float64)])
+
+
+def test_a_time_varying_input_in_me_needs_its_samples_as_events(simulate, model_description):
+    """The documented recipe (src/README.md, the FMU's page) for an input that varies in time in
+    Model Exchange: fmpy sets a table input only at output points and at the ends of CVode's
+    steps, which grow to (stop - start)/50 (0.2 s here), so a 0.18 s bump can be stepped over;
+    with every sample an input event and rtol 1e-7 the body follows Co-Simulation."""
+    stop, dt = 10.0, 1e-3
+    t = np.arange(0.0, stop + dt / 2, dt)
+    v = float(next(x.start for x in model_description.modelVariables if x.name == "v"))
+    values = {"road_method": ROAD_METHOD["external"]}
+    ref = simulate(fmi_type="CoSimulation", start_values=dict(values, h_max=CS_H_MAX),
+                   input=_q_ext_table(np.arange(0.0, stop + CS_H_MAX / 2, CS_H_MAX), v, False),
+                   stop_time=stop, output_interval=CS_H_MAX, output=["y1"])
+    ptp = np.ptp(ref["y1"])
+    assert ptp > 0.1, f"the bump moves the body by {ptp} m only: the test case is wrong"
+
+    def error(r):
+        return float(np.max(np.abs(r["y1"] - np.interp(r["time"], ref["time"], ref["y1"]))) / ptp)
+
+    plain = simulate(fmi_type="ModelExchange", solver="CVode", start_values=dict(values),
+                     input=_q_ext_table(t, v, False), stop_time=stop, output_interval=dt,
+                     record_events=False, output=["y1"])
+    recipe = simulate(fmi_type="ModelExchange", solver="CVode", start_values=dict(values),
+                      input=_q_ext_table(t, v, True), stop_time=stop, output_interval=dt,
+                      relative_tolerance=1e-7, record_events=False, output=["y1"])
+    print(f"bump through q_ext in ME, 10 s: max |y1 - CS| / ptp {error(plain):.2e} plain, "
+          f"{error(recipe):.2e} with every sample an event and rtol 1e-7; body ptp "
+          f"{np.ptp(plain['y1']):.4f} m plain, {np.ptp(recipe['y1']):.4f} m, CS {ptp:.4f} m")
+    assert error(recipe) < 1e-3, f"the documented recipe is off by {error(recipe):.3e} of peak-to-peak"
+    # What the documentation says happens without it (if fmpy starts to follow the bump, the
+    # documentation must change).
+    assert error(plain) > 0.1, "fmpy now follows the bump without the recipe: update the docs"
