@@ -10,8 +10,9 @@ use crate::error::SimError;
 use crate::finite::FiniteValues;
 use crate::input_derivatives::InputDerivatives;
 use crate::outputs::Readout;
-use crate::params::{Inputs, Params};
+use crate::params::Inputs;
 use crate::simulation::Simulation;
+use crate::vehicle::QuarterCarSpec;
 
 /// A [`Simulation`] whose current outputs are all finite.
 ///
@@ -63,8 +64,12 @@ impl CheckedSimulation {
     }
 
     /// [`Simulation::start`], checked.
-    pub fn start(params: &Params, inputs: Inputs, t0: f64) -> Result<CheckedSimulation, SimError> {
-        CheckedSimulation::new(Simulation::start(params, inputs, t0)?)
+    pub fn start(
+        spec: &QuarterCarSpec,
+        inputs: Inputs,
+        t0: f64,
+    ) -> Result<CheckedSimulation, SimError> {
+        CheckedSimulation::new(Simulation::start(spec, inputs, t0)?)
     }
 
     /// The simulation.
@@ -122,7 +127,7 @@ impl CheckedSimulation {
         let parts = if d.only_linear_road() {
             1
         } else {
-            (h / self.sim.params().h_max).ceil().clamp(1.0, 1e9) as u64
+            (h / self.sim.spec().corner.h_max).ceil().clamp(1.0, 1e9) as u64
         };
         let time = |k: u64| {
             if k == parts {
@@ -165,7 +170,7 @@ impl CheckedSimulation {
     /// [`Simulation::set_suspension`], kept only if the outputs stay finite; on error nothing
     /// changes.
     pub fn set_suspension(&mut self, k: f64, c: f64) -> Result<(), SimError> {
-        let (k0, c0) = (self.sim.params().k, self.sim.params().c);
+        let crate::suspension::Suspension { k: k0, c: c0 } = self.sim.spec().corner.suspension;
         self.sim.set_suspension(k, c)?;
         self.keep_or(|sim| sim.set_suspension(k0, c0))
     }
@@ -312,10 +317,12 @@ impl CheckedSimulation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::Params;
 
     #[test]
     fn the_first_non_finite_output_is_named() {
-        let sim = Simulation::new(&Params::default()).expect("start");
+        let sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+            .expect("start");
         let mut o = sim.outputs();
         assert!(finite_outputs(&o, || "here".into()).is_ok());
         o.dynamic.a2 = f64::INFINITY;
@@ -332,7 +339,8 @@ mod tests {
     #[test]
     fn a_change_that_makes_an_output_non_finite_is_undone() {
         let bits = |o: &Readout| o.bits();
-        let mut sim = Simulation::new(&Params::default()).expect("start");
+        let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+            .expect("start");
         sim.advance(0.0, 0.05).expect("step");
         // A suspension stretched by 1e301 m (injected: no valid setting gets there) has finite
         // outputs with the default stiffness, an infinite spring force with the stiffest.
@@ -343,7 +351,7 @@ mod tests {
         assert!(e.to_string().starts_with("a1 = -inf is not"), "{e}");
         assert_eq!(bits(run.outputs()), bits(&before));
         assert_eq!(bits(&run.sim().outputs()), bits(&before));
-        assert_eq!(run.sim().params().k, 6260.0);
+        assert_eq!(run.sim().spec().corner.suspension.k, 6260.0);
         // A step from there overflows: refused, and the run is where it was.
         let t = run.sim().time();
         let e = run.advance(t, 0.01).unwrap_err();
@@ -352,7 +360,8 @@ mod tests {
         assert_eq!(bits(run.outputs()), bits(&before));
         assert_eq!(bits(&run.sim().outputs()), bits(&before));
         // A simulation with a non-finite output is not accepted at all.
-        let mut bad = Simulation::new(&Params::default()).expect("start");
+        let mut bad = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+            .expect("start");
         bad.inject_state(crate::dynamics::Y1, f64::MAX);
         assert!(CheckedSimulation::new(bad).is_err());
     }

@@ -207,7 +207,12 @@ mod bump_tests {
             h_max: 1e-4,
             ..Params::default()
         };
-        let mut sim = CheckedSimulation::start(&p, Inputs::default(), 0.0).expect("start");
+        let mut sim = CheckedSimulation::start(
+            &p.quarter_car().expect("valid parameters"),
+            Inputs::default(),
+            0.0,
+        )
+        .expect("start");
         let v = sim.sim().inputs().v;
         let n = (1.0 / h).round() as usize;
         let every = (1e-3 / h).round() as usize;
@@ -280,7 +285,12 @@ mod bump_tests {
     #[test]
     fn a_linear_speed_ramp_moves_the_wheel_by_its_integral() {
         let p = Params::default();
-        let mut sim = CheckedSimulation::start(&p, Inputs::default(), 0.0).expect("start");
+        let mut sim = CheckedSimulation::start(
+            &p.quarter_car().expect("valid parameters"),
+            Inputs::default(),
+            0.0,
+        )
+        .expect("start");
         let d = InputDerivatives {
             v: [2.0, 0.0],
             f_ext: [100.0, 0.0],
@@ -301,7 +311,12 @@ mod bump_tests {
     #[test]
     fn an_input_leaving_its_range_in_the_step_changes_nothing() {
         let p = Params::default();
-        let mut sim = CheckedSimulation::start(&p, Inputs::default(), 0.0).expect("start");
+        let mut sim = CheckedSimulation::start(
+            &p.quarter_car().expect("valid parameters"),
+            Inputs::default(),
+            0.0,
+        )
+        .expect("start");
         sim.advance(0.0, 0.01).expect("step");
         let before = sim.sim().outputs().bits();
         // v = 2.78 m/s falling at 1000 m/s^2 is below 0 after 2.8 ms.

@@ -40,6 +40,7 @@ pub mod suspension;
 pub mod table_params;
 pub mod terrain;
 pub mod terramechanics;
+pub mod vehicle;
 
 pub use checked::CheckedSimulation;
 pub use contact::Contact;

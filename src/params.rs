@@ -3,9 +3,9 @@
 use crate::contact::{ContactSpec, PointSoil, RigidTyre, SoilNodes, Wheel};
 use crate::error::ParamError;
 use crate::road::{RoadSpec, RoadSpectrum};
-use crate::rover::corner::CornerSpec;
 use crate::suspension::Suspension;
 use crate::terramechanics::Soil;
+use crate::vehicle::{CornerSpec, QuarterCarSpec};
 
 /// How the wheel meets the ground, how the terrain height is produced (generated from the FMU's
 /// enumeration types `ContactModel` and `RoadMethod`).
@@ -122,23 +122,28 @@ impl Params {
         (self.m1 + self.m2) * self.g
     }
 
+    /// The quarter car of these parameters, once they are checked ([`Params::validate`]).
+    pub fn quarter_car(&self) -> Result<QuarterCarSpec, ParamError> {
+        self.validate()?;
+        Ok(self.spec())
+    }
+
+    /// The quarter car of these parameters, unchecked.
+    fn spec(&self) -> QuarterCarSpec {
+        QuarterCarSpec {
+            corner: self.corner(),
+            rms_window: self.rms_window,
+        }
+    }
+
     /// Checks every parameter; the error names the first offending parameter, its value and
     /// the allowed range. Nothing is clamped. First the declared ranges of the variable table
     /// (every Real finite and within its declared `[min, max]`: generated from the table),
-    /// then the rules of the contact and of the road (their own, where the physics defines
-    /// them) and the quarter car's own: the running RMS's window in steps.
+    /// then the quarter car's rules, where the physics defines them
+    /// ([`QuarterCarSpec::validate`]: its contact's, its road's, the running RMS's window).
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_declared_ranges()?;
-        self.contact().validate()?;
-        self.road().validate()?;
-        if self.rms_window / self.h_max > 1e7 {
-            return Err(ParamError::new(
-                "rms_window",
-                self.rms_window,
-                format!("rms_window <= 1e7 * h_max = {} s", 1e7 * self.h_max),
-            ));
-        }
-        Ok(())
+        self.spec().validate()
     }
 }
 

@@ -847,7 +847,12 @@ fn inputs_reach_the_core() {
             s: 0.3 * t,
         }
     };
-    let mut sim = Simulation::start(&params, Inputs::default(), 0.0).expect("core start");
+    let mut sim = Simulation::start(
+        &params.quarter_car().expect("valid parameters"),
+        Inputs::default(),
+        0.0,
+    )
+    .expect("core start");
     for (i, &(t, h)) in steps.iter().enumerate() {
         let u = input_at(i);
         let s = inst.set_real(
@@ -885,7 +890,8 @@ fn inputs_reach_the_core() {
 fn tunable_suspension_change_takes_effect_like_in_the_core() {
     let steps = uniform_steps(0.0, 1e-3, 1000);
     let mut inst = initialized("tunable", &[]);
-    let mut sim = Simulation::new(&Params::default()).expect("core");
+    let mut sim =
+        Simulation::new(&Params::default().quarter_car().expect("valid parameters")).expect("core");
     let mut changed_vs_default = false;
     let mut reference = initialized("tunable_ref", &[]);
     for (i, &(t, h)) in steps.iter().enumerate() {
@@ -921,7 +927,8 @@ fn tunable_suspension_change_takes_effect_like_in_the_core() {
 #[test]
 fn calculated_parameters_are_finite_and_equal_the_cores_after_initialization() {
     let inst = initialized("calculated", &[]);
-    let sim = Simulation::new(&Params::default()).expect("core");
+    let sim =
+        Simulation::new(&Params::default().quarter_car().expect("valid parameters")).expect("core");
     let out = sim.outputs();
     let calc = model().calculated_parameters();
     assert!(

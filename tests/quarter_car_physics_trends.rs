@@ -48,7 +48,8 @@ fn ride(params: &Params, v: f64, seed: i32, duration: f64) -> Ride {
         v,
         ..Inputs::default()
     };
-    let mut sim = Simulation::start(&p, inputs, 0.0).expect("valid parameters");
+    let mut sim = Simulation::start(&p.quarter_car().expect("valid parameters"), inputs, 0.0)
+        .expect("valid parameters");
     let n = (duration / STEP).round() as usize;
     for i in 0..n {
         sim.advance(i as f64 * STEP, STEP).expect("step");

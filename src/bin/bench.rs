@@ -104,7 +104,8 @@ fn run(p: &Params, v: f64, duration: f64, record: bool) -> Result<Run, String> {
         v,
         ..Inputs::default()
     };
-    let mut sim = Simulation::start(p, inputs, 0.0).map_err(|e| e.to_string())?;
+    let spec = p.quarter_car().map_err(|e| e.to_string())?;
+    let mut sim = Simulation::start(&spec, inputs, 0.0).map_err(|e| e.to_string())?;
     let n = (duration / 1e-3).round() as usize;
     let mut a1 = Vec::with_capacity(if record { n } else { 0 });
     let start = Instant::now();

@@ -20,10 +20,14 @@ use fmi2::export::{EventUpdate, Experiment, Interface, Model, ModelInfo};
 const _: () = assert!(NS == md::NUMBER_OF_CONTINUOUS_STATES);
 const _: () = assert!(N_EVENT_INDICATORS == md::NUMBER_OF_EVENT_INDICATORS);
 
-/// The quarter car behind the FMI layer. Its parameters and inputs have one owner at a time:
-/// before the run the model holds them; during the run the simulation does.
+/// The quarter car behind the FMI layer. It holds the parameters as the table has them (the
+/// simulation has them as the physics' [`crate::vehicle::QuarterCarSpec`]; a tuned suspension
+/// is set in both); the inputs have one owner at a time: before the run the model holds them,
+/// during the run the simulation does.
 #[derive(Clone, Debug)]
 pub struct LunarRoverQuarterCar {
+    /// The parameters (`k` and `c` as last tuned).
+    params: Params,
     phase: Phase,
     /// Time derivatives of the inputs for the next step (fmi2SetRealInputDerivatives; all zero:
     /// held inputs). Cleared by every step, and an input's by a new value of it.
@@ -37,7 +41,6 @@ enum Phase {
     /// Before initialisation: the values as set, the experiment's start time, and a simulation
     /// built from them on demand to answer getters of outputs in initialisation mode.
     Setup {
-        params: Params,
         inputs: Inputs,
         start: f64,
         preview: Option<Box<CheckedSimulation>>,
@@ -57,10 +60,7 @@ impl LunarRoverQuarterCar {
 
     /// The parameters in effect.
     pub fn params(&self) -> &Params {
-        match &self.phase {
-            Phase::Setup { params, .. } => params,
-            Phase::Running(sim) => sim.sim().params(),
-        }
+        &self.params
     }
 
     /// The inputs in effect.
@@ -81,11 +81,10 @@ impl LunarRoverQuarterCar {
                 Ok(sim.outputs())
             }
             Phase::Setup {
-                params,
                 inputs,
                 start,
                 preview,
-            } => Self::preview_outputs(params, *inputs, *start, preview),
+            } => Self::preview_outputs(&self.params, *inputs, *start, preview),
         }
     }
 
@@ -112,9 +111,13 @@ impl LunarRoverQuarterCar {
         preview: &'a mut Option<Box<CheckedSimulation>>,
     ) -> Result<&'a mut CheckedSimulation, String> {
         if preview.is_none() {
-            let sim = CheckedSimulation::start(params, inputs, start).map_err(|e| {
-                format!("outputs are not available with the current parameters: {e}")
-            })?;
+            let sim = params
+                .quarter_car()
+                .map_err(SimError::from)
+                .and_then(|spec| CheckedSimulation::start(&spec, inputs, start))
+                .map_err(|e| {
+                    format!("outputs are not available with the current parameters: {e}")
+                })?;
             *preview = Some(Box::new(sim));
         }
         Ok(preview.as_mut().expect("built above"))
@@ -126,11 +129,10 @@ impl LunarRoverQuarterCar {
         match &mut self.phase {
             Phase::Running(sim) => Ok(sim),
             Phase::Setup {
-                params,
                 inputs,
                 start,
                 preview,
-            } => Self::preview(params, *inputs, *start, preview),
+            } => Self::preview(&self.params, *inputs, *start, preview),
         }
     }
 
@@ -190,8 +192,8 @@ impl Model for LunarRoverQuarterCar {
 
     fn new() -> Self {
         LunarRoverQuarterCar {
+            params: Params::default(),
             phase: Phase::Setup {
-                params: Params::default(),
                 inputs: Inputs::default(),
                 start: 0.0,
                 preview: None,
@@ -208,13 +210,14 @@ impl Model for LunarRoverQuarterCar {
     }
 
     fn initialize(&mut self, t0: f64, interface: Interface) -> Result<String, String> {
-        let Phase::Setup { params, inputs, .. } = &self.phase else {
+        let Phase::Setup { inputs, .. } = &self.phase else {
             return Err("the run has started already (internal error)".into());
         };
+        let spec = self.params.quarter_car().map_err(|e| e.to_string())?;
         if interface == Interface::ModelExchange {
-            Simulation::check_continuous_time(params).map_err(|e| e.to_string())?;
+            Simulation::check_continuous_time(&spec).map_err(|e| e.to_string())?;
         }
-        let mut sim = CheckedSimulation::start(params, *inputs, t0).map_err(|e| e.to_string())?;
+        let mut sim = CheckedSimulation::start(&spec, *inputs, t0).map_err(|e| e.to_string())?;
         if interface == Interface::ModelExchange {
             sim.me_start().map_err(|e| e.to_string())?;
         }
@@ -394,17 +397,18 @@ impl Model for LunarRoverQuarterCar {
             Causality::Parameter => match &mut self.phase {
                 // Tunable during the run (the layer allows no other): the suspension.
                 Phase::Running(sim) => {
-                    let mut p = sim.sim().params().clone();
+                    let mut p = self.params.clone();
                     p.set_real(index, value);
-                    sim.set_suspension(p.k, p.c).map_err(|e| e.to_string())
+                    p.validate().map_err(|e| e.to_string())?;
+                    sim.set_suspension(p.k, p.c).map_err(|e| e.to_string())?;
+                    self.params = p;
+                    Ok(())
                 }
-                Phase::Setup {
-                    params, preview, ..
-                } => {
-                    let mut p = params.clone();
+                Phase::Setup { preview, .. } => {
+                    let mut p = self.params.clone();
                     p.set_real(index, value);
                     Self::check_param(var.name, &p)?;
-                    *params = p;
+                    self.params = p;
                     *preview = None;
                     Ok(())
                 }
@@ -415,18 +419,15 @@ impl Model for LunarRoverQuarterCar {
 
     fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
         let var = &md::VARIABLES[index];
-        let Phase::Setup {
-            params, preview, ..
-        } = &mut self.phase
-        else {
+        let Phase::Setup { preview, .. } = &mut self.phase else {
             return Err(format!("'{}' cannot be set during the run", var.name));
         };
-        let mut p = params.clone();
+        let mut p = self.params.clone();
         if !p.set_integer(index, value)? {
             return Err(format!("'{}' cannot be set", var.name));
         }
         Self::check_param(var.name, &p)?;
-        *params = p;
+        self.params = p;
         *preview = None;
         Ok(())
     }
@@ -501,7 +502,6 @@ impl Model for LunarRoverQuarterCar {
         let (params, inputs, sim) = state::load(r, experiment.start)?;
         let phase = match sim {
             None => Phase::Setup {
-                params,
                 inputs,
                 start: experiment.start,
                 preview: None,
@@ -514,6 +514,7 @@ impl Model for LunarRoverQuarterCar {
         }
         let input_derivatives = InputDerivatives::from_all(d)?;
         Ok(LunarRoverQuarterCar {
+            params,
             phase,
             input_derivatives,
         })

@@ -18,12 +18,14 @@
 //! wheelbase for a rear wheel, which so crosses the front wheel's road a wheelbase later).
 //! The right track is the same spectrum from the seed `seed + RIGHT_SEED_OFFSET`.
 
-use crate::contact::{Contact, ContactForce, ContactSpec, WheelState};
-use crate::error::{ParamError, SimError};
+use crate::contact::{Contact, ContactForce, WheelState};
+use crate::error::SimError;
 use crate::params::{ContactModel, RoadMethod};
 use crate::road::RoadSpec;
-use crate::suspension::Suspension;
 use crate::terrain::{Terrain, TimeGrid};
+
+/// What a corner is made of ([`crate::vehicle::CornerSpec`]).
+pub use crate::vehicle::CornerSpec;
 
 /// Seed offset of the right track: its road is the left track's spectrum from another seed
 /// (independent tracks).
@@ -50,38 +52,6 @@ impl Track {
     /// This track's road of the vehicle's `road`.
     pub fn road(self, road: &RoadSpec) -> RoadSpec {
         road.with_seed(self.seed(road.seed))
-    }
-}
-
-/// What a corner is made of.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CornerSpec {
-    /// The corner's static share of the sprung mass, kg.
-    pub m1: f64,
-    /// Gravitational acceleration, m/s^2.
-    pub g: f64,
-    /// The suspension.
-    pub suspension: Suspension,
-    /// The wheel and its contact with the ground.
-    pub contact: ContactSpec,
-    /// The road of the left track (the right track's is [`Track::road`]).
-    pub road: RoadSpec,
-    /// The vehicle's reference point's start position, m.
-    pub x0: f64,
-    /// Largest integration step, s.
-    pub h_max: f64,
-}
-
-impl CornerSpec {
-    /// The rules of its contact and of its road (the ranges of each value are its table's).
-    pub fn validate(&self) -> Result<(), ParamError> {
-        self.contact.validate()?;
-        self.road.validate()
-    }
-
-    /// The wheel's static contact load `(m1 + m2)*g`, N.
-    pub fn static_load(&self) -> f64 {
-        (self.m1 + self.contact.wheel.m2) * self.g
     }
 }
 

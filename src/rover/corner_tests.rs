@@ -135,7 +135,7 @@ fn under_the_quarter_cars_body_motion_the_corner_is_the_quarter_cars_wheel() {
         h_max: 1e-4,
         ..Params::default()
     };
-    let mut qc = Simulation::new(&p).expect("quarter car");
+    let mut qc = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("quarter car");
     let mut r = run(&p, 0.0, Track::Left);
     let y1_static = qc.state()[0];
     assert!((qc.state()[2] - r.corner().static_height()).abs() < 1e-12);

@@ -77,12 +77,16 @@ fn each_corner_is_its_quarter_car_when_the_body_decouples_them() {
     let rover = RoverParams::decoupled(p.corner(), Tracks::Identical);
     let mut r = Rover::start(rover.clone()).expect("start");
     let quarter = |x0: f64| {
-        Simulation::new(&Params {
-            x0,
-            m1: rover.body.mass / 4.0,
-            h_max: 1e-4,
-            ..p.clone()
-        })
+        Simulation::new(
+            &Params {
+                x0,
+                m1: rover.body.mass / 4.0,
+                h_max: 1e-4,
+                ..p.clone()
+            }
+            .quarter_car()
+            .expect("valid parameters"),
+        )
         .expect("quarter car")
     };
     let mut front = quarter(10.0);

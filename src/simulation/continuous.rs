@@ -30,7 +30,8 @@ use super::Simulation;
 use crate::contact::Contact;
 use crate::dynamics::{self, NS, State};
 use crate::error::SimError;
-use crate::params::{ContactModel, Params, RoadMethod};
+use crate::params::{ContactModel, RoadMethod};
+use crate::vehicle::QuarterCarSpec;
 
 /// Number of event indicators.
 pub const N_EVENT_INDICATORS: usize = 3;
@@ -61,14 +62,14 @@ pub struct ContinuousTime {
 pub const NOMINALS: State = [1.0; NS];
 
 impl Simulation {
-    /// Whether `params` can run under an external solver; the error says why not.
-    pub fn check_continuous_time(params: &Params) -> Result<(), SimError> {
-        if params.contact_model == ContactModel::SoilHysteretic {
+    /// Whether the quarter car `spec` can run under an external solver; the error says why not.
+    pub fn check_continuous_time(spec: &QuarterCarSpec) -> Result<(), SimError> {
+        if spec.corner.contact.model == ContactModel::SoilHysteretic {
             return Err(SimError::Unsupported(
                 "contact_model = soil_hysteretic cannot run in Model Exchange: its node memory is path-dependent (committed at accepted steps, which an external solver may still reject) and its force kinks at every node entering or leaving the rim; use Co-Simulation".into(),
             ));
         }
-        if params.road_method == RoadMethod::TimeFilter {
+        if spec.corner.road.method == RoadMethod::TimeFilter {
             return Err(SimError::Unsupported(
                 "road_method = time_filter cannot run in Model Exchange: it is driven by white noise drawn per internal grid step, so it has no right-hand side an external solver can evaluate; use ar1, harmonic or external, or Co-Simulation".into(),
             ));
@@ -79,7 +80,7 @@ impl Simulation {
     /// Starts the continuous-time bookkeeping at the current time and state (after
     /// [`Simulation::start`]; refuses what [`Simulation::check_continuous_time`] refuses).
     pub fn enter_continuous_time(&mut self) -> Result<(), SimError> {
-        Simulation::check_continuous_time(&self.params)?;
+        Simulation::check_continuous_time(&self.spec)?;
         let x = self.state()[dynamics::X];
         self.continuous = Some(ContinuousTime {
             next_breakpoint: self.breakpoint_after(x),
@@ -144,7 +145,7 @@ impl Simulation {
     /// back by `REACH_MARGIN` to what the speed limit reaches, plus the margin (a solver's
     /// trial states and a time set after the states stay far inside).
     pub fn reachable_distance(&self) -> (f64, f64) {
-        let x0 = self.params.x0;
+        let x0 = self.spec.corner.x0;
         let elapsed = (self.t - self.grid.t0).max(0.0);
         (
             x0 - REACH_MARGIN,
@@ -213,7 +214,7 @@ impl Simulation {
     /// 2, which is evaluated on demand).
     pub fn event_update(&mut self) {
         let x = self.state()[dynamics::X];
-        let dx = self.params.dx_road;
+        let dx = self.spec.corner.road.dx_road;
         let next = match &self.continuous {
             Some(ct) if ct.next_breakpoint.is_finite() => ct.next_breakpoint,
             _ => return,

@@ -5,7 +5,7 @@
 use super::*;
 use crate::codec::{ByteReader, ByteWriter};
 use crate::dynamics::NS;
-use crate::params::{ContactModel, RoadMethod};
+use crate::params::{ContactModel, Params, RoadMethod};
 use crate::terramechanics::LoadLaw;
 
 /// Sets time `t` and state `x` and evaluates.
@@ -106,7 +106,7 @@ fn solve(sim: &mut Simulation, t_end: f64, h: f64, every: f64) -> (Vec<f64>, usi
 /// y1 every `every` s to `t_end` of the model's own stepping, and its contact events (sign
 /// changes of the sinkage at the sample points: a lower bound).
 fn own(params: &Params, t_end: f64, every: f64) -> Vec<f64> {
-    let mut sim = Simulation::new(params).expect("start");
+    let mut sim = Simulation::new(&params.quarter_car().expect("valid parameters")).expect("start");
     let mut out = vec![sim.state()[dynamics::Y1]];
     let n = (t_end / every).round() as usize;
     for i in 0..n {
@@ -124,7 +124,8 @@ fn peak_to_peak(v: &[f64]) -> f64 {
 
 #[test]
 fn derivatives_are_the_right_hand_side_of_the_stepper() {
-    let mut sim = Simulation::new(&Params::default()).expect("start");
+    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+        .expect("start");
     sim.advance(0.0, 0.3).expect("step");
     sim.enter_continuous_time()
         .expect("soil runs in continuous time");
@@ -155,7 +156,7 @@ fn an_external_solver_follows_the_model_s_own_stepping_with_flights() {
             ..Params::default()
         };
         let reference = own(&p, 3.0, 1e-3);
-        let mut sim = Simulation::new(&p).expect("start");
+        let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
         sim.enter_continuous_time().expect("continuous time");
         let h = if contact == ContactModel::Rigid {
             2e-5
@@ -190,7 +191,7 @@ fn models_that_cannot_run_under_an_external_solver_say_why() {
         contact_model: ContactModel::SoilHysteretic,
         ..Params::default()
     };
-    let e = Simulation::check_continuous_time(&hyst)
+    let e = Simulation::check_continuous_time(&hyst.quarter_car().expect("valid parameters"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -201,14 +202,14 @@ fn models_that_cannot_run_under_an_external_solver_say_why() {
         road_method: RoadMethod::TimeFilter,
         ..Params::default()
     };
-    let e = Simulation::check_continuous_time(&tf)
+    let e = Simulation::check_continuous_time(&tf.quarter_car().expect("valid parameters"))
         .unwrap_err()
         .to_string();
     assert!(
         e.contains("time_filter") && e.contains("white noise"),
         "{e}"
     );
-    let mut sim = Simulation::new(&hyst).expect("start");
+    let mut sim = Simulation::new(&hyst.quarter_car().expect("valid parameters")).expect("start");
     assert!(sim.enter_continuous_time().is_err());
     assert!(sim.continuous_time().is_none());
 }
@@ -216,7 +217,7 @@ fn models_that_cannot_run_under_an_external_solver_say_why() {
 #[test]
 fn road_node_events_move_the_discrete_state_ahead() {
     let p = Params::default();
-    let mut sim = Simulation::new(&p).expect("start");
+    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
     sim.enter_continuous_time().expect("continuous time");
     let first = sim.continuous_time().expect("on").next_breakpoint;
     assert!((first - p.dx_road).abs() < 1e-12, "{first}");
@@ -240,12 +241,12 @@ fn road_node_events_move_the_discrete_state_ahead() {
 #[test]
 fn a_continuous_time_run_saves_and_restores_exactly() {
     let p = Params::default();
-    let mut sim = Simulation::new(&p).expect("start");
+    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
     sim.enter_continuous_time().expect("continuous time");
     solve(&mut sim, 0.4, 1e-4, 1e-3);
     let mut w = ByteWriter::new();
     sim.save(&mut w);
-    let mut fresh = Simulation::new(&p).expect("start");
+    let mut fresh = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
     fresh
         .restore(&mut ByteReader::new(&w.buf))
         .expect("restores");
@@ -270,7 +271,7 @@ fn a_continuous_time_run_saves_and_restores_exactly() {
     ahead.set_state_continuous(&x).expect("reachable");
     let mut w = ByteWriter::new();
     ahead.save(&mut w);
-    let mut target = Simulation::new(&p).expect("start");
+    let mut target = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
     target
         .restore(&mut ByteReader::new(&w.buf))
         .expect("a state past its node restores");
@@ -281,14 +282,15 @@ fn a_continuous_time_run_saves_and_restores_exactly() {
     }
     let mut w = ByteWriter::new();
     bad.save(&mut w);
-    let mut target = Simulation::new(&p).expect("start");
+    let mut target = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
     let e = target.restore(&mut ByteReader::new(&w.buf)).unwrap_err();
     assert!(e.contains("next road node"), "{e}");
 }
 
 #[test]
 fn a_position_the_run_cannot_reach_is_refused() {
-    let mut sim = Simulation::new(&Params::default()).expect("start");
+    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+        .expect("start");
     sim.enter_continuous_time().expect("continuous time");
     let mut x = *sim.state();
     x[dynamics::X] = 1e12;
@@ -320,7 +322,7 @@ fn under_an_external_solver_a_road_input_is_not_held() {
         h_max: 1e-4,
         ..Params::default()
     };
-    let mut own = Simulation::new(&p).expect("start");
+    let mut own = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
     let v = own.inputs().v;
     let mut reference = vec![];
     for i in 0..1_000_000 {
@@ -333,7 +335,7 @@ fn under_an_external_solver_a_road_input_is_not_held() {
             reference.push(own.state()[dynamics::Y1]);
         }
     }
-    let mut sim = Simulation::new(&p).expect("start");
+    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
     sim.enter_continuous_time().expect("continuous time");
     let mut x = *sim.state();
     let mut me = vec![];

@@ -52,9 +52,10 @@ use crate::dynamics::{self, Coefficients, Environment, Instant, Stage, State};
 use crate::error::SimError;
 use crate::flight::{FlightPropagator, N_LIN};
 use crate::metrics::{RunningRms, WkFilter};
-use crate::params::{Inputs, Params};
+use crate::params::Inputs;
 use crate::scheme::{EtdCache, SuspensionModes};
 use crate::terrain::{Terrain, TimeGrid};
+use crate::vehicle::QuarterCarSpec;
 use saved_state::Restart;
 use start::linearise;
 use stepping::FAST_CONTACT_STEP;
@@ -79,8 +80,8 @@ struct Peaks {
 /// and the anchor of the current `advance`.
 #[derive(Clone, Debug)]
 pub struct Simulation {
-    /// The parameters (`k` and `c` as last tuned).
-    params: Params,
+    /// What the quarter car is made of (its suspension as last tuned).
+    spec: QuarterCarSpec,
     /// The right-hand side's coefficients (the suspension as last tuned).
     coef: Coefficients,
     /// The inputs in effect.
@@ -152,9 +153,9 @@ impl Simulation {
         &self.initial_inputs
     }
 
-    /// The parameters of this run.
-    pub fn params(&self) -> &Params {
-        &self.params
+    /// What the quarter car of this run is made of (its suspension as last tuned).
+    pub fn spec(&self) -> &QuarterCarSpec {
+        &self.spec
     }
 
     /// The inputs in effect.
@@ -225,13 +226,12 @@ impl Simulation {
     /// Changes the suspension stiffness k N/m and damping c N*s/m during a run (the tunable
     /// parameters); validated, nothing changes on error.
     pub fn set_suspension(&mut self, k: f64, c: f64) -> Result<(), SimError> {
-        let mut p = self.params.clone();
-        p.k = k;
-        p.c = c;
+        let mut p = self.spec;
+        p.corner.suspension = crate::suspension::Suspension { k, c };
         p.validate()?;
         let st = self.statics;
         self.statics = linearise(&p, st.z0, st.k_soil, st.c_soil)?;
-        self.params = p;
+        self.spec = p;
         self.coef.k = k;
         self.coef.c = c;
         self.refresh_schemes();

@@ -82,8 +82,8 @@ impl Simulation {
         let st = &self.statics;
         let e = &st.eigenvalues;
         Calculated {
-            ks: self.params.ks(),
-            ct: self.params.ct(),
+            ks: self.spec.corner.contact.ks(),
+            ct: self.spec.corner.contact.ct(),
             z0: st.z0,
             k_soil: st.k_soil,
             f_mode1: st.modes[0].frequency,
@@ -132,7 +132,7 @@ impl Simulation {
     /// Drawbar pull N and driving torque N*m of the full Wong-Reece integral, where that is the
     /// load law in use on the point soil contact; zero otherwise.
     fn wong_reece_traction(&self) -> (f64, f64) {
-        match (&self.contact, self.params.load_law) {
+        match (&self.contact, self.spec.corner.contact.soil.load_law) {
             (Contact::Soil { wheel, .. }, LoadLaw::WongReeceQuadrature)
                 if self.now.instant.contact.sinkage > 0.0 =>
             {

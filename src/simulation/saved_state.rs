@@ -236,7 +236,7 @@ impl Simulation {
         }
         let x = &self.xs[self.cur & 1];
         let distance = x[dynamics::X];
-        let x0 = self.params.x0;
+        let x0 = self.spec.corner.x0;
         crate::reach::check_travelled("X - X0", distance - x0, elapsed)
             .map_err(|e| format!("{e}, with X = {distance} m and X0 = {x0} m"))?;
         for (i, v) in x.iter().enumerate().skip(dynamics::I_AW2) {
@@ -359,7 +359,7 @@ impl Simulation {
         // state event, may hold X anywhere relative to it.
         let x = self.xs[self.cur & 1][dynamics::X];
         let (low, high) = self.reachable_distance();
-        let dx = self.params.dx_road;
+        let dx = self.spec.corner.road.dx_road;
         let on_grid = match self.terrain.next_breakpoint(x) {
             None => ct.next_breakpoint == f64::INFINITY,
             Some(_) => {

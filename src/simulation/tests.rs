@@ -3,11 +3,12 @@
 
 use super::*;
 use crate::codec::{ByteReader, ByteWriter};
-use crate::params::ContactModel;
+use crate::params::{ContactModel, Params};
 
 /// a1 every 1 ms over `duration` s of the default scenario with `params`.
 fn a1_series(params: &Params, duration: f64) -> Vec<f64> {
-    let mut sim = Simulation::new(params).expect("valid scenario");
+    let mut sim =
+        Simulation::new(&params.quarter_car().expect("valid parameters")).expect("valid scenario");
     let n = (duration / 1e-3).round() as usize;
     (0..n)
         .map(|i| {
@@ -84,8 +85,8 @@ fn distance_travelled_does_not_depend_on_the_internal_step() {
         h_max: p.h_max / 8.0,
         ..p.clone()
     };
-    let mut a = Simulation::new(&p).unwrap();
-    let mut b = Simulation::new(&fine).unwrap();
+    let mut a = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
+    let mut b = Simulation::new(&fine.quarter_car().expect("valid parameters")).unwrap();
     for i in 0..3000 {
         let t = i as f64 * 1e-3;
         a.advance(t, 1e-3).unwrap();
@@ -115,8 +116,10 @@ fn a_wheel_started_at_x0_rolls_the_road_from_there() {
             v,
             ..Inputs::default()
         };
-        let mut a = Simulation::start(&front, inputs, 0.0).expect("front");
-        let mut b = Simulation::start(&rear, inputs, 0.0).expect("rear");
+        let mut a = Simulation::start(&front.quarter_car().expect("valid parameters"), inputs, 0.0)
+            .expect("front");
+        let mut b = Simulation::start(&rear.quarter_car().expect("valid parameters"), inputs, 0.0)
+            .expect("rear");
         assert_eq!(b.state()[dynamics::X], -2.5);
         let q_front_start = a.outputs().dynamic.q;
         let mut saved = ByteWriter::new();
@@ -140,10 +143,12 @@ fn a_wheel_started_at_x0_rolls_the_road_from_there() {
         // A saved run of the rear wheel restores (its position is within reach of X0), and
         // one whose X0 is forged away from its position does not.
         // (At 0.4 s the rear wheel is at X = -1.5 m.)
-        let mut c = Simulation::start(&rear, inputs, 0.0).expect("rear again");
+        let mut c = Simulation::start(&rear.quarter_car().expect("valid parameters"), inputs, 0.0)
+            .expect("rear again");
         c.restore(&mut ByteReader::new(&saved.buf))
             .expect("restores");
-        let mut d = Simulation::start(&front, inputs, 0.0).expect("front again");
+        let mut d = Simulation::start(&front.quarter_car().expect("valid parameters"), inputs, 0.0)
+            .expect("front again");
         let e = d.restore(&mut ByteReader::new(&saved.buf)).unwrap_err();
         assert!(e.contains("and X0 = 0 m"), "{cm:?}: {e}");
     }
@@ -158,8 +163,8 @@ fn exact_flight_steps_agree_with_the_general_step() {
             contact_model: cm,
             ..Params::default()
         };
-        let mut with = Simulation::new(&p).unwrap();
-        let mut without = Simulation::new(&p).unwrap();
+        let mut with = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
+        let mut without = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
         assert!(with.flight.is_some());
         without.flight = None;
         let (mut e, mut r, mut airborne) = (0.0, 0.0, 0);
@@ -191,7 +196,8 @@ fn hysteretic_soil_converges_at_second_order() {
 
 #[test]
 fn set_suspension_refreshes_the_stepping_schemes() {
-    let mut sim = Simulation::new(&Params::default()).expect("start");
+    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+        .expect("start");
     sim.set_suspension(8000.0, 3000.0)
         .expect("valid suspension");
     let fresh = {
@@ -200,7 +206,7 @@ fn set_suspension_refreshes_the_stepping_schemes() {
             c: 3000.0,
             ..Params::default()
         };
-        Simulation::new(&p).expect("start")
+        Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start")
     };
     let lambda = dynamics::damper_rate(&fresh.coef);
     assert_eq!(sim.modes.lambda, lambda);
@@ -215,8 +221,18 @@ fn set_suspension_refreshes_the_stepping_schemes() {
 fn a_restored_state_continues_bit_for_bit_and_one_of_another_grid_is_refused() {
     // The grid position kept between calls of advance must follow a restored time.
     let p = Params::default();
-    let mut a = Simulation::start(&p, Inputs::default(), 1.75e-3).expect("start a");
-    let mut b = Simulation::start(&p, Inputs::default(), 1.75e-3).expect("start b");
+    let mut a = Simulation::start(
+        &p.quarter_car().expect("valid parameters"),
+        Inputs::default(),
+        1.75e-3,
+    )
+    .expect("start a");
+    let mut b = Simulation::start(
+        &p.quarter_car().expect("valid parameters"),
+        Inputs::default(),
+        1.75e-3,
+    )
+    .expect("start b");
     let mut t = 1.75e-3;
     for _ in 0..40 {
         a.advance(t, 0.7e-3).expect("a");
@@ -236,7 +252,7 @@ fn a_restored_state_continues_bit_for_bit_and_one_of_another_grid_is_refused() {
         assert_eq!(a.outputs().bits(), b.outputs().bits(), "t = {t}");
     }
     // A run started at another time has another grid: its states do not fit.
-    let mut c = Simulation::new(&p).expect("start c");
+    let mut c = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start c");
     let e = c.restore(&mut ByteReader::new(&w.buf)).unwrap_err();
     assert!(
         e.contains("time grid starts at 0.00175 s, its experiment at 0 s"),
@@ -247,7 +263,8 @@ fn a_restored_state_continues_bit_for_bit_and_one_of_another_grid_is_refused() {
 #[test]
 fn tuning_the_suspension_changes_only_the_calculated_parameters() {
     // At a given state, the outputs that change with the state stay; the modes move.
-    let mut sim = Simulation::new(&Params::default()).expect("start");
+    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+        .expect("start");
     sim.advance(0.0, 0.1).expect("step");
     let a = sim.outputs();
     sim.set_suspension(9000.0, 4000.0).expect("tune");

@@ -24,7 +24,7 @@ pub fn params_with(contact: ContactModel) -> Params {
 /// recording `names` at the start and after every step.
 pub fn core_trace(params: &Params, inputs: Inputs, steps: &[(f64, f64)], names: &[&str]) -> Trace {
     let t0 = steps.first().map_or(0.0, |s| s.0);
-    let mut sim = Simulation::start(params, inputs, t0)
+    let mut sim = Simulation::start(&params.quarter_car().expect("valid parameters"), inputs, t0)
         .unwrap_or_else(|e| panic!("Simulation::start: {e:?}"));
     let mut trace = Trace::new(names);
     trace.push(t0, record(&sim, names));

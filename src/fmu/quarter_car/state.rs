@@ -92,7 +92,8 @@ pub fn load(
             // The run is rebuilt from its initial inputs (they set the static equilibrium
             // and the modes), then its dynamic state, current inputs included, is restored.
             let initial = Inputs::load(r)?;
-            let mut sim = Simulation::start(&params, initial, start).map_err(|e| e.to_string())?;
+            let spec = params.quarter_car().map_err(|e| e.to_string())?;
+            let mut sim = Simulation::start(&spec, initial, start).map_err(|e| e.to_string())?;
             sim.restore(r)?;
             if sim.inputs() != &inputs {
                 return Err(
