@@ -18,7 +18,7 @@ use crate::vehicle::QuarterCarSpec;
 ///
 /// Under an external solver (Model Exchange) the time and states are set from outside many
 /// times per solver step: the outputs are then evaluated lazily, when next read
-/// ([`CheckedSimulation::me_current`]), and reading them fails (naming the first non-finite
+/// ([`CheckedSimulation::refresh_continuous`]), and reading them fails (naming the first non-finite
 /// one) for as long as they are not all finite.
 #[derive(Clone, Debug)]
 pub struct CheckedSimulation {
@@ -177,35 +177,35 @@ impl CheckedSimulation {
 
     /// Puts the run under an external solver (Model Exchange) from its current time and state;
     /// refuses a configuration that cannot run so, saying why.
-    pub fn me_start(&mut self) -> Result<(), SimError> {
+    pub fn enter_continuous_time(&mut self) -> Result<(), SimError> {
         self.sim.enter_continuous_time()
     }
 
-    /// Model Exchange: sets the time, s (finite, not before the start).
-    pub fn me_set_time(&mut self, t: f64) {
+    /// Under an external solver: sets the time, s (finite, not before the start).
+    pub fn set_time_continuous(&mut self, t: f64) {
         self.sim.set_time_continuous(t);
         self.stale = true;
     }
 
-    /// Model Exchange: sets the state vector (finite values); on error nothing changes.
-    pub fn me_set_states(&mut self, x: &[f64]) -> Result<(), SimError> {
+    /// Under an external solver: sets the state vector (finite values); on error nothing changes.
+    pub fn set_state_continuous(&mut self, x: &[f64]) -> Result<(), SimError> {
         self.sim.set_state_continuous(x)?;
         self.stale = true;
         Ok(())
     }
 
-    /// Model Exchange: evaluates the instant and the outputs at the time and state set, if
+    /// Under an external solver: evaluates the instant and the outputs at the time and state set, if
     /// they changed; an error names the first output that is not finite (the outputs kept are
     /// then those last found finite, and every read fails until a new time or state is set).
     #[inline]
-    pub fn me_current(&mut self) -> Result<(), SimError> {
+    pub fn refresh_continuous(&mut self) -> Result<(), SimError> {
         if self.stale {
             return self.refresh_stale();
         }
         Ok(())
     }
 
-    /// [`CheckedSimulation::me_current`] when the time or state was set (apart, so that the
+    /// [`CheckedSimulation::refresh_continuous`] when the time or state was set (apart, so that the
     /// getters of a Co-Simulation run pay only the flag's test).
     #[cold]
     #[inline(never)]
@@ -237,16 +237,16 @@ impl CheckedSimulation {
             .map_err(|e| SimError::Unsupported(e.to_string()))
     }
 
-    /// Model Exchange: the derivatives of the state vector now, every one finite (else the
+    /// Under an external solver: the derivatives of the state vector now, every one finite (else the
     /// error names the first that is not).
-    pub fn me_derivatives(&mut self) -> Result<crate::dynamics::State, SimError> {
-        self.me_current()?;
+    pub fn derivatives_now(&mut self) -> Result<crate::dynamics::State, SimError> {
+        self.refresh_continuous()?;
         let dx = self.sim.derivatives_now();
         self.all_finite(dx, &crate::dynamics::DERIVATIVE_NAMES)
     }
 
-    /// Model Exchange: the event indicators now, every one finite.
-    pub fn me_event_indicators(
+    /// Under an external solver: the event indicators now, every one finite.
+    pub fn event_indicators_now(
         &mut self,
     ) -> Result<[f64; crate::simulation::N_EVENT_INDICATORS], SimError> {
         const NAMES: [&str; crate::simulation::N_EVENT_INDICATORS] = [
@@ -254,7 +254,7 @@ impl CheckedSimulation {
             "event indicator 1 (unclamped contact force)",
             "event indicator 2 (road node ahead)",
         ];
-        self.me_current()?;
+        self.refresh_continuous()?;
         let z = self.sim.event_indicators_now();
         self.all_finite(z, &NAMES)
     }
@@ -276,21 +276,21 @@ impl CheckedSimulation {
         }
     }
 
-    /// Model Exchange: the event update at the current time and state. It moves only the
+    /// Under an external solver: the event update at the current time and state. It moves only the
     /// road-node discrete state (event indicator 2, evaluated on demand): the instant and the
     /// outputs stay as they are.
-    pub fn me_event_update(&mut self) -> Result<(), SimError> {
-        self.me_current()?;
+    pub fn event_update(&mut self) -> Result<(), SimError> {
+        self.refresh_continuous()?;
         self.sim.event_update();
         Ok(())
     }
 
-    /// Model Exchange: the solver accepted the current time and state.
-    pub fn me_completed_integrator_step(&mut self) -> Result<(), SimError> {
-        self.me_current()?;
+    /// Under an external solver: the solver accepted the current time and state.
+    pub fn completed_integrator_step(&mut self) -> Result<(), SimError> {
+        self.refresh_continuous()?;
         self.sim.completed_integrator_step();
         self.stale = true;
-        self.me_current()
+        self.refresh_continuous()
     }
 
     /// Keeps the change just made if the outputs are finite, else undoes it with `undo` (which

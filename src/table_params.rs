@@ -58,6 +58,61 @@ macro_rules! table_params {
 
 pub(crate) use table_params;
 
+/// A model's generated `Inputs` (one field per input of its table, set by table index),
+/// checked against the table's declared ranges.
+pub trait TableInputs: Copy {
+    /// Sets the Real input at table index `index`; false if there is none.
+    fn set_real(&mut self, index: usize, value: f64) -> bool;
+    /// Checks every input against its declared range; the error names the input.
+    fn check_declared_ranges(&self) -> Result<(), ParamError>;
+}
+
+/// Implements [`TableInputs`] for a generated `Inputs` (invoked for every registered FMU
+/// with inputs by the generated `model_description` module).
+macro_rules! table_inputs {
+    ($inputs:ty) => {
+        impl $crate::table_params::TableInputs for $inputs {
+            fn set_real(&mut self, index: usize, value: f64) -> bool {
+                <$inputs>::set_real(self, index, value)
+            }
+
+            fn check_declared_ranges(&self) -> Result<(), $crate::error::ParamError> {
+                <$inputs>::check_declared_ranges(self)
+            }
+        }
+    };
+}
+
+pub(crate) use table_inputs;
+
+/// fmi2SetReal of a model with table parameters and inputs: a parameter is set in `params`
+/// (see [`with_real`]) and gives `None`; an input gives `Some` of the inputs with it set,
+/// within their declared ranges, for the model to check against its run before it keeps
+/// them; anything else is an error.
+pub fn set_real<P: TableParams, I: TableInputs>(
+    params: &mut P,
+    inputs: &I,
+    index: usize,
+    value: f64,
+) -> Result<Option<I>, String> {
+    let var = &P::VARIABLES[index];
+    match var.causality {
+        Causality::Input => {
+            let mut next = *inputs;
+            if !next.set_real(index, value) {
+                return Err(format!("'{}' cannot be set", var.name));
+            }
+            next.check_declared_ranges().map_err(|e| e.to_string())?;
+            Ok(Some(next))
+        }
+        Causality::Parameter => {
+            *params = with_real(params, index, value)?;
+            Ok(None)
+        }
+        _ => Err(format!("'{}' cannot be set", var.name)),
+    }
+}
+
 /// Accepts `next` (the parameters with the one at `index` changed) unless a rule about that
 /// parameter refuses it: a rule that also involves others (`c1 + c2 < 1`, a seat beyond a
 /// shortened wheelbase) waits for their values, and fmi2ExitInitializationMode refuses what
@@ -129,4 +184,36 @@ pub fn load<P: TableParams>(r: &mut ByteReader<'_>) -> Result<P, String> {
         }
     }
     Ok(params)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model_description::spring_damper::{Inputs, Params};
+
+    #[test]
+    fn set_real_sets_a_parameter_in_place_and_hands_back_an_input_checked() {
+        let index = |name: &str| {
+            <Params as TableParams>::VARIABLES
+                .iter()
+                .position(|v| v.name == name)
+                .expect("declared")
+        };
+        let (mut p, u) = (Params::default(), Inputs::default());
+        assert_eq!(set_real(&mut p, &u, index("k"), 250.0), Ok(None));
+        assert_eq!(p.k, 250.0);
+        let e = set_real(&mut p, &u, index("k"), -1.0).unwrap_err();
+        assert!(e.contains("k = -1"), "{e}");
+        assert_eq!(p.k, 250.0, "a refused value changes nothing");
+        let next = set_real(&mut p, &u, index("F"), 3.5).expect("in range");
+        assert_eq!(next.map(|i| i.f), Some(3.5));
+        assert_eq!(
+            u.f, 0.0,
+            "the caller keeps the inputs once its run accepts them"
+        );
+        let e = set_real(&mut p, &u, index("F"), 1e7).unwrap_err();
+        assert!(e.contains("F = 10000000"), "{e}");
+        let e = set_real(&mut p, &u, index("x"), 1.0).unwrap_err();
+        assert!(e.contains("'x' cannot be set"), "{e}");
+    }
 }

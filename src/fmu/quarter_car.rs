@@ -77,7 +77,7 @@ impl LunarRoverQuarterCar {
         match &mut self.phase {
             Phase::Running(sim) => {
                 // Under Model Exchange the time or states may have been set since.
-                sim.me_current().map_err(|e| e.to_string())?;
+                sim.refresh_continuous().map_err(|e| e.to_string())?;
                 Ok(sim.outputs())
             }
             Phase::Setup {
@@ -142,11 +142,11 @@ impl LunarRoverQuarterCar {
         let name = md::VARIABLES[index].name;
         let sim = self.run_or_preview()?;
         if let Some(k) = md::quarter_car::state_position(index) {
-            sim.me_current().map_err(|e| e.to_string())?;
+            sim.refresh_continuous().map_err(|e| e.to_string())?;
             return Ok(sim.sim().state()[k]);
         }
         if let Some(k) = md::quarter_car::derivative_position(index) {
-            let dx = sim.me_derivatives().map_err(|e| e.to_string())?;
+            let dx = sim.derivatives_now().map_err(|e| e.to_string())?;
             return Ok(dx[k]);
         }
         Err(format!("'{name}' is not bound (internal error)"))
@@ -219,7 +219,7 @@ impl Model for LunarRoverQuarterCar {
         }
         let mut sim = CheckedSimulation::start(&spec, *inputs, t0).map_err(|e| e.to_string())?;
         if interface == Interface::ModelExchange {
-            sim.me_start().map_err(|e| e.to_string())?;
+            sim.enter_continuous_time().map_err(|e| e.to_string())?;
         }
         let st = sim.sim().statics();
         let event = format!(
@@ -288,7 +288,7 @@ impl Model for LunarRoverQuarterCar {
             });
         }
         let sim = self.run_or_preview()?;
-        sim.me_current().map_err(|e| e.to_string())?;
+        sim.refresh_continuous().map_err(|e| e.to_string())?;
         let jac = sim.jacobian_now().map_err(|e| e.to_string())?;
         let present: Vec<Unknown> = rows.iter().flatten().copied().collect();
         let mut values = vec![0.0; present.len()];
@@ -348,7 +348,7 @@ impl Model for LunarRoverQuarterCar {
     fn get_real(&mut self, index: usize) -> Result<f64, String> {
         // The common case first: an output of the run (what a master reads every step).
         if let Phase::Running(sim) = &mut self.phase {
-            sim.me_current().map_err(|e| e.to_string())?;
+            sim.refresh_continuous().map_err(|e| e.to_string())?;
             if let Some(x) = sim.outputs().real(index) {
                 return Ok(x);
             }
@@ -437,12 +437,14 @@ impl Model for LunarRoverQuarterCar {
     }
 
     fn me_set_time(&mut self, t: f64) -> Result<(), String> {
-        self.running()?.me_set_time(t);
+        self.running()?.set_time_continuous(t);
         Ok(())
     }
 
     fn me_set_states(&mut self, x: &[f64]) -> Result<(), String> {
-        self.running()?.me_set_states(x).map_err(|e| e.to_string())
+        self.running()?
+            .set_state_continuous(x)
+            .map_err(|e| e.to_string())
     }
 
     fn me_states(&mut self, x: &mut [f64]) -> Result<(), String> {
@@ -459,7 +461,7 @@ impl Model for LunarRoverQuarterCar {
     fn me_derivatives(&mut self, dx: &mut [f64]) -> Result<(), String> {
         let d = self
             .run_or_preview()?
-            .me_derivatives()
+            .derivatives_now()
             .map_err(|e| e.to_string())?;
         dx.copy_from_slice(&d);
         Ok(())
@@ -468,22 +470,20 @@ impl Model for LunarRoverQuarterCar {
     fn me_event_indicators(&mut self, z: &mut [f64]) -> Result<(), String> {
         let e = self
             .run_or_preview()?
-            .me_event_indicators()
+            .event_indicators_now()
             .map_err(|e| e.to_string())?;
         z.copy_from_slice(&e);
         Ok(())
     }
 
     fn me_event_update(&mut self) -> Result<EventUpdate, String> {
-        self.running()?
-            .me_event_update()
-            .map_err(|e| e.to_string())?;
+        self.running()?.event_update().map_err(|e| e.to_string())?;
         Ok(EventUpdate::default())
     }
 
     fn me_completed_integrator_step(&mut self) -> Result<(), String> {
         self.running()?
-            .me_completed_integrator_step()
+            .completed_integrator_step()
             .map_err(|e| e.to_string())
     }
 

@@ -107,24 +107,15 @@ impl Model for LunarRoverChassis {
     }
 
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
-        let var = &md::TABLE.variables[index];
-        match var.causality {
-            Causality::Input => {
-                let mut inputs = self.inputs;
-                inputs.set_real(index, value);
-                inputs.check_declared_ranges().map_err(|e| e.to_string())?;
-                if let Some(run) = &mut self.run {
-                    run.outputs = run.chassis.checked_outputs(&inputs.forces())?;
-                }
-                self.inputs = inputs;
-                Ok(())
-            }
-            Causality::Parameter => {
-                self.params = table_params::with_real(&self.params, index, value)?;
-                Ok(())
-            }
-            _ => Err(format!("'{}' cannot be set", var.name)),
+        let Some(inputs) = table_params::set_real(&mut self.params, &self.inputs, index, value)?
+        else {
+            return Ok(());
+        };
+        if let Some(run) = &mut self.run {
+            run.outputs = run.chassis.checked_outputs(&inputs.forces())?;
         }
+        self.inputs = inputs;
+        Ok(())
     }
 
     fn save(&self, w: &mut ByteWriter) {

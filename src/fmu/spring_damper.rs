@@ -121,21 +121,12 @@ impl Model for SpringDamper {
     }
 
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
-        let var = &md::TABLE.variables[index];
-        match var.causality {
-            Causality::Input => {
-                let mut inputs = self.inputs;
-                inputs.set_real(index, value);
-                inputs.check_declared_ranges().map_err(|e| e.to_string())?;
-                self.inputs = inputs;
-                Ok(())
-            }
-            Causality::Parameter => {
-                self.params = table_params::with_real(&self.params, index, value)?;
-                Ok(())
-            }
-            _ => Err(format!("'{}' cannot be set", var.name)),
-        }
+        let Some(inputs) = table_params::set_real(&mut self.params, &self.inputs, index, value)?
+        else {
+            return Ok(());
+        };
+        self.inputs = inputs;
+        Ok(())
     }
 
     fn save(&self, w: &mut ByteWriter) {

@@ -37,6 +37,14 @@ pub fn bindings_module(registry: &[crate::models::Fmu]) -> String {
         )
         .unwrap();
         let has = |c: Causality| f.table.variables.iter().any(|v| v.causality == c);
+        if has(Causality::Input) {
+            writeln!(
+                s,
+                "// Its inputs as the adapters set them (by table index, in their declared ranges).\n\
+                 crate::table_params::table_inputs!({m}::Inputs);\n"
+            )
+            .unwrap();
+        }
         for (group, what, causality) in [
             ("Outputs", "outputs", Causality::Output),
             (
