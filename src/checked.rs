@@ -11,18 +11,18 @@ use crate::finite::FiniteValues;
 use crate::input_derivatives::InputDerivatives;
 use crate::outputs::Readout;
 use crate::params::Inputs;
-use crate::simulation::Simulation;
+use crate::simulation::QuarterCarRun;
 use crate::vehicle::QuarterCarSpec;
 
-/// A [`Simulation`] whose current outputs are all finite.
+/// A [`QuarterCarRun`] whose current outputs are all finite.
 ///
 /// Under an external solver (Model Exchange) the time and states are set from outside many
 /// times per solver step: the outputs are then evaluated lazily, when next read
-/// ([`CheckedSimulation::refresh_continuous`]), and reading them fails (naming the first non-finite
+/// ([`CheckedQuarterCarRun::refresh_continuous`]), and reading them fails (naming the first non-finite
 /// one) for as long as they are not all finite.
 #[derive(Clone, Debug)]
-pub struct CheckedSimulation {
-    sim: Simulation,
+pub struct CheckedQuarterCarRun {
+    sim: QuarterCarRun,
     outputs: Readout,
     /// The time or state was set since the outputs were evaluated (Model Exchange).
     stale: bool,
@@ -38,12 +38,12 @@ fn at(t: f64) -> impl FnOnce() -> String {
     move || format!("at t = {t} s")
 }
 
-impl CheckedSimulation {
+impl CheckedQuarterCarRun {
     /// Wraps `sim` if its outputs are all finite.
-    pub fn new(sim: Simulation) -> Result<CheckedSimulation, SimError> {
+    pub fn new(sim: QuarterCarRun) -> Result<CheckedQuarterCarRun, SimError> {
         let outputs = sim.outputs();
         finite_outputs(&outputs, at(sim.time()))?;
-        Ok(CheckedSimulation {
+        Ok(CheckedQuarterCarRun {
             sim,
             outputs,
             stale: false,
@@ -54,26 +54,26 @@ impl CheckedSimulation {
     /// state: any finite state vector is one the solver may have set, so its outputs are not
     /// required to be finite now; they are evaluated (and refused while not finite) when next
     /// read, as after fmi2SetContinuousStates.
-    pub fn new_continuous(sim: Simulation) -> CheckedSimulation {
+    pub fn new_continuous(sim: QuarterCarRun) -> CheckedQuarterCarRun {
         let outputs = sim.outputs();
-        CheckedSimulation {
+        CheckedQuarterCarRun {
             sim,
             outputs,
             stale: true,
         }
     }
 
-    /// [`Simulation::start`], checked.
+    /// [`QuarterCarRun::start`], checked.
     pub fn start(
         spec: &QuarterCarSpec,
         inputs: Inputs,
         t0: f64,
-    ) -> Result<CheckedSimulation, SimError> {
-        CheckedSimulation::new(Simulation::start(spec, inputs, t0)?)
+    ) -> Result<CheckedQuarterCarRun, SimError> {
+        CheckedQuarterCarRun::new(QuarterCarRun::start(spec, inputs, t0)?)
     }
 
     /// The simulation.
-    pub fn sim(&self) -> &Simulation {
+    pub fn sim(&self) -> &QuarterCarRun {
         &self.sim
     }
 
@@ -82,7 +82,7 @@ impl CheckedSimulation {
         &self.outputs
     }
 
-    /// [`Simulation::advance`] to `t + h` s, kept only if the outputs reached are all finite;
+    /// [`QuarterCarRun::advance`] to `t + h` s, kept only if the outputs reached are all finite;
     /// on error nothing changes. (Only the outputs that change with the state are evaluated:
     /// the calculated parameters are those checked when the suspension last changed.)
     pub fn advance(&mut self, t: f64, h: f64) -> Result<(), SimError> {
@@ -98,7 +98,7 @@ impl CheckedSimulation {
         result
     }
 
-    /// [`CheckedSimulation::advance`] with inputs that follow the Taylor polynomials of
+    /// [`CheckedQuarterCarRun::advance`] with inputs that follow the Taylor polynomials of
     /// `derivatives` from their values at `t` (instead of held), ending with the inputs at their
     /// values at `t + h`, held. The external road height is a ramp through each part of the
     /// step, exact for a linear `q_ext`, so the contact sees its rate; the speed, force and
@@ -120,7 +120,7 @@ impl CheckedSimulation {
         result
     }
 
-    /// The body of [`CheckedSimulation::advance_with_input_derivatives`] (on error the caller
+    /// The body of [`CheckedQuarterCarRun::advance_with_input_derivatives`] (on error the caller
     /// restores the start).
     fn advance_ramped(&mut self, t: f64, h: f64, d: &InputDerivatives) -> Result<(), SimError> {
         let base = *self.sim.inputs();
@@ -159,7 +159,7 @@ impl CheckedSimulation {
         })
     }
 
-    /// [`Simulation::set_inputs`], kept only if the outputs stay finite; on error nothing
+    /// [`QuarterCarRun::set_inputs`], kept only if the outputs stay finite; on error nothing
     /// changes.
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SimError> {
         let old = *self.sim.inputs();
@@ -167,7 +167,7 @@ impl CheckedSimulation {
         self.keep_or(|sim| sim.set_inputs(old))
     }
 
-    /// [`Simulation::set_suspension`], kept only if the outputs stay finite; on error nothing
+    /// [`QuarterCarRun::set_suspension`], kept only if the outputs stay finite; on error nothing
     /// changes.
     pub fn set_suspension(&mut self, k: f64, c: f64) -> Result<(), SimError> {
         let crate::suspension::Suspension { k: k0, c: c0 } = self.sim.spec().corner.suspension;
@@ -205,7 +205,7 @@ impl CheckedSimulation {
         Ok(())
     }
 
-    /// [`CheckedSimulation::refresh_continuous`] when the time or state was set (apart, so that the
+    /// [`CheckedQuarterCarRun::refresh_continuous`] when the time or state was set (apart, so that the
     /// getters of a Co-Simulation run pay only the flag's test).
     #[cold]
     #[inline(never)]
@@ -297,7 +297,7 @@ impl CheckedSimulation {
     /// restores a valid earlier setting, so it cannot fail) and returns the error.
     fn keep_or(
         &mut self,
-        undo: impl FnOnce(&mut Simulation) -> Result<(), SimError>,
+        undo: impl FnOnce(&mut QuarterCarRun) -> Result<(), SimError>,
     ) -> Result<(), SimError> {
         let o = self.sim.outputs();
         match finite_outputs(&o, at(self.sim.time())) {
@@ -321,7 +321,7 @@ mod tests {
 
     #[test]
     fn the_first_non_finite_output_is_named() {
-        let sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+        let sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
             .expect("start");
         let mut o = sim.outputs();
         assert!(finite_outputs(&o, || "here".into()).is_ok());
@@ -339,13 +339,14 @@ mod tests {
     #[test]
     fn a_change_that_makes_an_output_non_finite_is_undone() {
         let bits = |o: &Readout| o.bits();
-        let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
-            .expect("start");
+        let mut sim =
+            QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
+                .expect("start");
         sim.advance(0.0, 0.05).expect("step");
         // A suspension stretched by 1e301 m (injected: no valid setting gets there) has finite
         // outputs with the default stiffness, an infinite spring force with the stiffest.
         sim.inject_state(crate::dynamics::Y1, 1e301);
-        let mut run = CheckedSimulation::new(sim).expect("finite outputs");
+        let mut run = CheckedQuarterCarRun::new(sim).expect("finite outputs");
         let before = *run.outputs();
         let e = run.set_suspension(1e8, 5753.0).unwrap_err();
         assert!(e.to_string().starts_with("a1 = -inf is not"), "{e}");
@@ -360,9 +361,10 @@ mod tests {
         assert_eq!(bits(run.outputs()), bits(&before));
         assert_eq!(bits(&run.sim().outputs()), bits(&before));
         // A simulation with a non-finite output is not accepted at all.
-        let mut bad = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
-            .expect("start");
+        let mut bad =
+            QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
+                .expect("start");
         bad.inject_state(crate::dynamics::Y1, f64::MAX);
-        assert!(CheckedSimulation::new(bad).is_err());
+        assert!(CheckedQuarterCarRun::new(bad).is_err());
     }
 }

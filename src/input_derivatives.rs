@@ -166,7 +166,7 @@ mod tests {
 #[cfg(test)]
 mod bump_tests {
     use super::*;
-    use crate::checked::CheckedSimulation;
+    use crate::checked::CheckedQuarterCarRun;
     use crate::params::{Params, RoadMethod};
 
     /// A 50 mm high, 0.5 m long half-sine bump starting 0.5 m down the road: height m, its
@@ -207,7 +207,7 @@ mod bump_tests {
             h_max: 1e-4,
             ..Params::default()
         };
-        let mut sim = CheckedSimulation::start(
+        let mut sim = CheckedQuarterCarRun::start(
             &p.quarter_car().expect("valid parameters"),
             Inputs::default(),
             0.0,
@@ -285,7 +285,7 @@ mod bump_tests {
     #[test]
     fn a_linear_speed_ramp_moves_the_wheel_by_its_integral() {
         let p = Params::default();
-        let mut sim = CheckedSimulation::start(
+        let mut sim = CheckedQuarterCarRun::start(
             &p.quarter_car().expect("valid parameters"),
             Inputs::default(),
             0.0,
@@ -311,7 +311,7 @@ mod bump_tests {
     #[test]
     fn an_input_leaving_its_range_in_the_step_changes_nothing() {
         let p = Params::default();
-        let mut sim = CheckedSimulation::start(
+        let mut sim = CheckedQuarterCarRun::start(
             &p.quarter_car().expect("valid parameters"),
             Inputs::default(),
             0.0,

@@ -6,7 +6,7 @@
 //! Everything is analytic, or forward-mode automatic differentiation through the Wong-Reece
 //! quadrature (`crate::terramechanics::dual`); nothing is a finite difference. The derivatives
 //! are those of the model as implemented by [`dynamics::stage`] / [`dynamics::derivatives`]
-//! and the outputs of `Simulation::dynamic_outputs`; the choices at kinks (contact switch,
+//! and the outputs of `QuarterCarRun::dynamic_outputs`; the choices at kinks (contact switch,
 //! clamps) are documented in `crate::contact::partials` and on [`jacobian`].
 //!
 //! Units: an entry `d f_i / d k_j` has the unit of `f_i` divided by that of `k_j`, with states
@@ -105,7 +105,7 @@ type Row = [f64; NK];
 pub struct Jacobian {
     /// dx/dt, the values of the right-hand side (as [`dynamics::derivatives`], bit for bit).
     pub derivatives: State,
-    /// The values of the outputs, by [`Output::index`] (as `Simulation::dynamic_outputs`).
+    /// The values of the outputs, by [`Output::index`] (as `QuarterCarRun::dynamic_outputs`).
     pub outputs: [f64; NY],
     /// `d(dx_i/dt)/dx_j`, row i, column j (state indices).
     pub df_dx: [[f64; NS]; NS],
@@ -450,7 +450,7 @@ fn sqrt_of((m, di, dt): (f64, f64, f64)) -> (f64, f64, f64) {
     }
 }
 
-/// The metric outputs (as `Simulation::dynamic_outputs`) and their partials with respect to
+/// The metric outputs (as `QuarterCarRun::dynamic_outputs`) and their partials with respect to
 /// their integral states and time.
 fn metric_rows(
     elapsed: f64,

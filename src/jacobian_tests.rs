@@ -128,7 +128,7 @@ impl Model {
     }
 
     /// The reference: dx/dt from `dynamics::derivatives` and the outputs as
-    /// `Simulation::dynamic_outputs` forms them, plus a magnitude per row of the largest term
+    /// `QuarterCarRun::dynamic_outputs` forms them, plus a magnitude per row of the largest term
     /// that enters it (for the rounding floor of a difference).
     fn evaluate(
         &mut self,

@@ -42,11 +42,11 @@ pub mod terrain;
 pub mod terramechanics;
 pub mod vehicle;
 
-pub use checked::CheckedSimulation;
+pub use checked::CheckedQuarterCarRun;
 pub use contact::Contact;
 pub use error::{ParamError, SimError};
 pub use outputs::Readout;
 pub use params::{ContactModel, Inputs, Params, RoadMethod};
 pub use road::RoadClass;
-pub use simulation::Simulation;
+pub use simulation::QuarterCarRun;
 pub use terramechanics::{LoadLaw, SoilPreset};

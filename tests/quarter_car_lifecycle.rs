@@ -19,7 +19,7 @@ use common::{fmu_path, load, resource_uri, so_path};
 use fmi2::FMI2_COSIMULATION as FMI2_CO_SIMULATION;
 use fmi2_importer::Status;
 use lunar_rover::model_description as md;
-use lunar_rover::{ContactModel, Inputs, Params, Simulation};
+use lunar_rover::{ContactModel, Inputs, Params, QuarterCarRun};
 use model_description::schema::{
     Causality, FmiModelDescription, Initial, RealVariable, Variability, VariableType,
 };
@@ -847,7 +847,7 @@ fn inputs_reach_the_core() {
             s: 0.3 * t,
         }
     };
-    let mut sim = Simulation::start(
+    let mut sim = QuarterCarRun::start(
         &params.quarter_car().expect("valid parameters"),
         Inputs::default(),
         0.0,
@@ -890,8 +890,8 @@ fn inputs_reach_the_core() {
 fn tunable_suspension_change_takes_effect_like_in_the_core() {
     let steps = uniform_steps(0.0, 1e-3, 1000);
     let mut inst = initialized("tunable", &[]);
-    let mut sim =
-        Simulation::new(&Params::default().quarter_car().expect("valid parameters")).expect("core");
+    let mut sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
+        .expect("core");
     let mut changed_vs_default = false;
     let mut reference = initialized("tunable_ref", &[]);
     for (i, &(t, h)) in steps.iter().enumerate() {
@@ -927,8 +927,8 @@ fn tunable_suspension_change_takes_effect_like_in_the_core() {
 #[test]
 fn calculated_parameters_are_finite_and_equal_the_cores_after_initialization() {
     let inst = initialized("calculated", &[]);
-    let sim =
-        Simulation::new(&Params::default().quarter_car().expect("valid parameters")).expect("core");
+    let sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
+        .expect("core");
     let out = sim.outputs();
     let calc = model().calculated_parameters();
     assert!(

@@ -10,7 +10,7 @@
 //! figures, runs through the packaged FMU: `packaging/study` (`bash packaging/study/run.sh`),
 //! the one source of the study's numbers and figures.
 
-use lunar_rover::{ContactModel, Inputs, Params, RoadClass, Simulation};
+use lunar_rover::{ContactModel, Inputs, Params, QuarterCarRun, RoadClass};
 
 /// Seeds of the roads; every assertion must hold on each.
 const SEEDS: [i32; 4] = [1, 2, 3, 4];
@@ -48,7 +48,7 @@ fn ride(params: &Params, v: f64, seed: i32, duration: f64) -> Ride {
         v,
         ..Inputs::default()
     };
-    let mut sim = Simulation::start(&p.quarter_car().expect("valid parameters"), inputs, 0.0)
+    let mut sim = QuarterCarRun::start(&p.quarter_car().expect("valid parameters"), inputs, 0.0)
         .expect("valid parameters");
     let n = (duration / STEP).round() as usize;
     for i in 0..n {

@@ -28,7 +28,7 @@
 mod args;
 
 use args::{Command, Options};
-use lunar_rover::{ContactModel, Inputs, LoadLaw, Params, Simulation};
+use lunar_rover::{ContactModel, Inputs, LoadLaw, Params, QuarterCarRun};
 use std::time::Instant;
 
 /// The cases of the core benchmark, in the order they run.
@@ -105,7 +105,7 @@ fn run(p: &Params, v: f64, duration: f64, record: bool) -> Result<Run, String> {
         ..Inputs::default()
     };
     let spec = p.quarter_car().map_err(|e| e.to_string())?;
-    let mut sim = Simulation::start(&spec, inputs, 0.0).map_err(|e| e.to_string())?;
+    let mut sim = QuarterCarRun::start(&spec, inputs, 0.0).map_err(|e| e.to_string())?;
     let n = (duration / 1e-3).round() as usize;
     let mut a1 = Vec::with_capacity(if record { n } else { 0 });
     let start = Instant::now();

@@ -3,7 +3,7 @@
 
 pub mod state;
 
-use crate::checked::CheckedSimulation;
+use crate::checked::CheckedQuarterCarRun;
 use crate::dynamics::NS;
 use crate::error::SimError;
 use crate::input_derivatives::InputDerivatives;
@@ -12,7 +12,7 @@ use crate::model_description::quarter_car::{RealInput, RealOutput};
 use crate::model_description::{self as md, Causality};
 use crate::outputs::Readout;
 use crate::params::{Inputs, Params};
-use crate::simulation::{N_EVENT_INDICATORS, NOMINALS, Simulation};
+use crate::simulation::{N_EVENT_INDICATORS, NOMINALS, QuarterCarRun};
 use fmi2::export::codec::{ByteReader, ByteWriter};
 use fmi2::export::{EventUpdate, Experiment, Interface, Model, ModelInfo};
 
@@ -43,15 +43,15 @@ enum Phase {
     Setup {
         inputs: Inputs,
         start: f64,
-        preview: Option<Box<CheckedSimulation>>,
+        preview: Option<Box<CheckedQuarterCarRun>>,
     },
     /// The run (after fmi2ExitInitializationMode).
-    Running(CheckedSimulation),
+    Running(CheckedQuarterCarRun),
 }
 
 impl LunarRoverQuarterCar {
     /// The running simulation, if the run has started.
-    pub fn run(&self) -> Option<&CheckedSimulation> {
+    pub fn run(&self) -> Option<&CheckedQuarterCarRun> {
         match &self.phase {
             Phase::Running(sim) => Some(sim),
             Phase::Setup { .. } => None,
@@ -97,7 +97,7 @@ impl LunarRoverQuarterCar {
         params: &Params,
         inputs: Inputs,
         start: f64,
-        preview: &'a mut Option<Box<CheckedSimulation>>,
+        preview: &'a mut Option<Box<CheckedQuarterCarRun>>,
     ) -> Result<&'a Readout, String> {
         Ok(Self::preview(params, inputs, start, preview)?.outputs())
     }
@@ -108,13 +108,13 @@ impl LunarRoverQuarterCar {
         params: &Params,
         inputs: Inputs,
         start: f64,
-        preview: &'a mut Option<Box<CheckedSimulation>>,
-    ) -> Result<&'a mut CheckedSimulation, String> {
+        preview: &'a mut Option<Box<CheckedQuarterCarRun>>,
+    ) -> Result<&'a mut CheckedQuarterCarRun, String> {
         if preview.is_none() {
             let sim = params
                 .quarter_car()
                 .map_err(SimError::from)
-                .and_then(|spec| CheckedSimulation::start(&spec, inputs, start))
+                .and_then(|spec| CheckedQuarterCarRun::start(&spec, inputs, start))
                 .map_err(|e| {
                     format!("outputs are not available with the current parameters: {e}")
                 })?;
@@ -125,7 +125,7 @@ impl LunarRoverQuarterCar {
 
     /// The run, or before it the preview simulation (Model Exchange getters in
     /// initialisation mode).
-    fn run_or_preview(&mut self) -> Result<&mut CheckedSimulation, String> {
+    fn run_or_preview(&mut self) -> Result<&mut CheckedQuarterCarRun, String> {
         match &mut self.phase {
             Phase::Running(sim) => Ok(sim),
             Phase::Setup {
@@ -153,7 +153,7 @@ impl LunarRoverQuarterCar {
     }
 
     /// The run (Model Exchange functions that the layer allows only after initialisation).
-    fn running(&mut self) -> Result<&mut CheckedSimulation, String> {
+    fn running(&mut self) -> Result<&mut CheckedQuarterCarRun, String> {
         match &mut self.phase {
             Phase::Running(sim) => Ok(sim),
             Phase::Setup { .. } => Err("no simulation (internal error)".into()),
@@ -215,9 +215,9 @@ impl Model for LunarRoverQuarterCar {
         };
         let spec = self.params.quarter_car().map_err(|e| e.to_string())?;
         if interface == Interface::ModelExchange {
-            Simulation::check_continuous_time(&spec).map_err(|e| e.to_string())?;
+            QuarterCarRun::check_continuous_time(&spec).map_err(|e| e.to_string())?;
         }
-        let mut sim = CheckedSimulation::start(&spec, *inputs, t0).map_err(|e| e.to_string())?;
+        let mut sim = CheckedQuarterCarRun::start(&spec, *inputs, t0).map_err(|e| e.to_string())?;
         if interface == Interface::ModelExchange {
             sim.enter_continuous_time().map_err(|e| e.to_string())?;
         }

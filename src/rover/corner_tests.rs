@@ -6,7 +6,7 @@ use crate::codec::{ByteReader, ByteWriter};
 use crate::fmu::rover_corner::LunarRoverCorner;
 use crate::model_description::rover_corner::{NAME_INDEX, Params as CornerParams};
 use crate::params::{ContactModel, Params};
-use crate::simulation::Simulation;
+use crate::simulation::QuarterCarRun;
 use fmi2::export::{Experiment, Interface, Model};
 
 fn held(z_a: f64, v_a: f64) -> CornerInputs {
@@ -135,7 +135,8 @@ fn under_the_quarter_cars_body_motion_the_corner_is_the_quarter_cars_wheel() {
         h_max: 1e-4,
         ..Params::default()
     };
-    let mut qc = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("quarter car");
+    let mut qc =
+        QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("quarter car");
     let mut r = run(&p, 0.0, Track::Left);
     let y1_static = qc.state()[0];
     assert!((qc.state()[2] - r.corner().static_height()).abs() < 1e-12);

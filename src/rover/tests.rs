@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::params::{ContactModel, Params};
-use crate::simulation::Simulation;
+use crate::simulation::QuarterCarRun;
 
 fn derivatives_at_start(r: &mut Rover) -> RoverState {
     let x = *r.state();
@@ -77,7 +77,7 @@ fn each_corner_is_its_quarter_car_when_the_body_decouples_them() {
     let rover = RoverParams::decoupled(p.corner(), Tracks::Identical);
     let mut r = Rover::start(rover.clone()).expect("start");
     let quarter = |x0: f64| {
-        Simulation::new(
+        QuarterCarRun::new(
             &Params {
                 x0,
                 m1: rover.body.mass / 4.0,

@@ -18,15 +18,15 @@
 //!
 //! What the Co-Simulation stepper tracks along its own steps (the peaks, the running RMS fed
 //! at every grid point) is sampled here at the points the solver accepts
-//! ([`Simulation::completed_integrator_step`]); the metric integrals are states, integrated
+//! ([`QuarterCarRun::completed_integrator_step`]); the metric integrals are states, integrated
 //! by the solver with the vehicle.
 //!
-//! Not every contact model and road can run so ([`Simulation::check_continuous_time`]): the
+//! Not every contact model and road can run so ([`QuarterCarRun::check_continuous_time`]): the
 //! hysteretic soil's node memory is path-dependent (it would have to be committed at points
 //! the solver may still reject, and its force has a kink at every node that enters or leaves
 //! the rim), and the time-filter road is driven by white noise drawn per grid step.
 
-use super::Simulation;
+use super::QuarterCarRun;
 use crate::contact::Contact;
 use crate::dynamics::{self, NS, State};
 use crate::error::SimError;
@@ -40,7 +40,7 @@ pub const N_EVENT_INDICATORS: usize = 3;
 /// root finders of solvers locate an indicator's zero to far better than this).
 const ON_NODE: f64 = 1e-6;
 
-/// Margin of [`Simulation::reachable_distance`], m (3.3 s at the speed limit).
+/// Margin of [`QuarterCarRun::reachable_distance`], m (3.3 s at the speed limit).
 pub const REACH_MARGIN: f64 = 100.0;
 
 /// The discrete state and the sampling bookkeeping of a run under an external solver.
@@ -61,7 +61,7 @@ pub struct ContinuousTime {
 /// solver's absolute tolerance scaled by 1 is right for all of them).
 pub const NOMINALS: State = [1.0; NS];
 
-impl Simulation {
+impl QuarterCarRun {
     /// Whether the quarter car `spec` can run under an external solver; the error says why not.
     pub fn check_continuous_time(spec: &QuarterCarSpec) -> Result<(), SimError> {
         if spec.corner.contact.model == ContactModel::SoilHysteretic {
@@ -78,9 +78,9 @@ impl Simulation {
     }
 
     /// Starts the continuous-time bookkeeping at the current time and state (after
-    /// [`Simulation::start`]; refuses what [`Simulation::check_continuous_time`] refuses).
+    /// [`QuarterCarRun::start`]; refuses what [`QuarterCarRun::check_continuous_time`] refuses).
     pub fn enter_continuous_time(&mut self) -> Result<(), SimError> {
-        Simulation::check_continuous_time(&self.spec)?;
+        QuarterCarRun::check_continuous_time(&self.spec)?;
         let x = self.state()[dynamics::X];
         self.continuous = Some(ContinuousTime {
             next_breakpoint: self.breakpoint_after(x),
@@ -166,7 +166,7 @@ impl Simulation {
     }
 
     /// The derivatives of the state vector at the evaluated instant
-    /// ([`Simulation::refresh_continuous`] first).
+    /// ([`QuarterCarRun::refresh_continuous`] first).
     pub fn derivatives_now(&self) -> State {
         let x = self.state();
         let s = &self.now;
@@ -181,7 +181,7 @@ impl Simulation {
         dx
     }
 
-    /// The event indicators at the evaluated instant ([`Simulation::refresh_continuous`]
+    /// The event indicators at the evaluated instant ([`QuarterCarRun::refresh_continuous`]
     /// first); see the module documentation.
     pub fn event_indicators_now(&self) -> [f64; N_EVENT_INDICATORS] {
         let c = &self.now.instant.contact;

@@ -9,7 +9,7 @@ use crate::params::{ContactModel, Params, RoadMethod};
 use crate::terramechanics::LoadLaw;
 
 /// Sets time `t` and state `x` and evaluates.
-fn eval(sim: &mut Simulation, t: f64, x: &State) -> (State, [f64; N_EVENT_INDICATORS]) {
+fn eval(sim: &mut QuarterCarRun, t: f64, x: &State) -> (State, [f64; N_EVENT_INDICATORS]) {
     sim.set_time_continuous(t);
     sim.set_state_continuous(x).expect("finite state");
     sim.refresh_continuous();
@@ -17,17 +17,17 @@ fn eval(sim: &mut Simulation, t: f64, x: &State) -> (State, [f64; N_EVENT_INDICA
 }
 
 /// One classical RK4 step of `h` s from (`t`, `x`).
-fn rk4(sim: &mut Simulation, t: f64, x: &State, h: f64) -> State {
+fn rk4(sim: &mut QuarterCarRun, t: f64, x: &State, h: f64) -> State {
     rk4_with(sim, t, x, h, |sim, t, x| eval(sim, t, x).0)
 }
 
 /// [`rk4`] with the derivatives from `f` (which may set inputs at the stage time first).
 fn rk4_with(
-    sim: &mut Simulation,
+    sim: &mut QuarterCarRun,
     t: f64,
     x: &State,
     h: f64,
-    f: impl Fn(&mut Simulation, f64, &State) -> State,
+    f: impl Fn(&mut QuarterCarRun, f64, &State) -> State,
 ) -> State {
     let add = |x: &State, k: &State, f: f64| {
         let mut y = *x;
@@ -51,7 +51,7 @@ fn rk4_with(
 /// step that changes the sign of an indicator cut back by bisection to the first change (to
 /// 1e-12 s), then the event update there. Returns y1 at every `every` s and the number of
 /// contact events (touchdowns and lift-offs).
-fn solve(sim: &mut Simulation, t_end: f64, h: f64, every: f64) -> (Vec<f64>, usize) {
+fn solve(sim: &mut QuarterCarRun, t_end: f64, h: f64, every: f64) -> (Vec<f64>, usize) {
     let mut t = sim.time();
     let mut x = *sim.state();
     let (_, mut z) = eval(sim, t, &x);
@@ -106,7 +106,8 @@ fn solve(sim: &mut Simulation, t_end: f64, h: f64, every: f64) -> (Vec<f64>, usi
 /// y1 every `every` s to `t_end` of the model's own stepping, and its contact events (sign
 /// changes of the sinkage at the sample points: a lower bound).
 fn own(params: &Params, t_end: f64, every: f64) -> Vec<f64> {
-    let mut sim = Simulation::new(&params.quarter_car().expect("valid parameters")).expect("start");
+    let mut sim =
+        QuarterCarRun::new(&params.quarter_car().expect("valid parameters")).expect("start");
     let mut out = vec![sim.state()[dynamics::Y1]];
     let n = (t_end / every).round() as usize;
     for i in 0..n {
@@ -124,7 +125,7 @@ fn peak_to_peak(v: &[f64]) -> f64 {
 
 #[test]
 fn derivatives_are_the_right_hand_side_of_the_stepper() {
-    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+    let mut sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
         .expect("start");
     sim.advance(0.0, 0.3).expect("step");
     sim.enter_continuous_time()
@@ -156,7 +157,8 @@ fn an_external_solver_follows_the_model_s_own_stepping_with_flights() {
             ..Params::default()
         };
         let reference = own(&p, 3.0, 1e-3);
-        let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+        let mut sim =
+            QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
         sim.enter_continuous_time().expect("continuous time");
         let h = if contact == ContactModel::Rigid {
             2e-5
@@ -191,7 +193,7 @@ fn models_that_cannot_run_under_an_external_solver_say_why() {
         contact_model: ContactModel::SoilHysteretic,
         ..Params::default()
     };
-    let e = Simulation::check_continuous_time(&hyst.quarter_car().expect("valid parameters"))
+    let e = QuarterCarRun::check_continuous_time(&hyst.quarter_car().expect("valid parameters"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -202,14 +204,15 @@ fn models_that_cannot_run_under_an_external_solver_say_why() {
         road_method: RoadMethod::TimeFilter,
         ..Params::default()
     };
-    let e = Simulation::check_continuous_time(&tf.quarter_car().expect("valid parameters"))
+    let e = QuarterCarRun::check_continuous_time(&tf.quarter_car().expect("valid parameters"))
         .unwrap_err()
         .to_string();
     assert!(
         e.contains("time_filter") && e.contains("white noise"),
         "{e}"
     );
-    let mut sim = Simulation::new(&hyst.quarter_car().expect("valid parameters")).expect("start");
+    let mut sim =
+        QuarterCarRun::new(&hyst.quarter_car().expect("valid parameters")).expect("start");
     assert!(sim.enter_continuous_time().is_err());
     assert!(sim.continuous_time().is_none());
 }
@@ -217,7 +220,7 @@ fn models_that_cannot_run_under_an_external_solver_say_why() {
 #[test]
 fn road_node_events_move_the_discrete_state_ahead() {
     let p = Params::default();
-    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut sim = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     sim.enter_continuous_time().expect("continuous time");
     let first = sim.continuous_time().expect("on").next_breakpoint;
     assert!((first - p.dx_road).abs() < 1e-12, "{first}");
@@ -241,12 +244,12 @@ fn road_node_events_move_the_discrete_state_ahead() {
 #[test]
 fn a_continuous_time_run_saves_and_restores_exactly() {
     let p = Params::default();
-    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut sim = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     sim.enter_continuous_time().expect("continuous time");
     solve(&mut sim, 0.4, 1e-4, 1e-3);
     let mut w = ByteWriter::new();
     sim.save(&mut w);
-    let mut fresh = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut fresh = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     fresh
         .restore(&mut ByteReader::new(&w.buf))
         .expect("restores");
@@ -271,7 +274,8 @@ fn a_continuous_time_run_saves_and_restores_exactly() {
     ahead.set_state_continuous(&x).expect("reachable");
     let mut w = ByteWriter::new();
     ahead.save(&mut w);
-    let mut target = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut target =
+        QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     target
         .restore(&mut ByteReader::new(&w.buf))
         .expect("a state past its node restores");
@@ -282,14 +286,15 @@ fn a_continuous_time_run_saves_and_restores_exactly() {
     }
     let mut w = ByteWriter::new();
     bad.save(&mut w);
-    let mut target = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut target =
+        QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     let e = target.restore(&mut ByteReader::new(&w.buf)).unwrap_err();
     assert!(e.contains("next road node"), "{e}");
 }
 
 #[test]
 fn a_position_the_run_cannot_reach_is_refused() {
-    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+    let mut sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
         .expect("start");
     sim.enter_continuous_time().expect("continuous time");
     let mut x = *sim.state();
@@ -322,7 +327,7 @@ fn under_an_external_solver_a_road_input_is_not_held() {
         h_max: 1e-4,
         ..Params::default()
     };
-    let mut own = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut own = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     let v = own.inputs().v;
     let mut reference = vec![];
     for i in 0..1_000_000 {
@@ -335,12 +340,12 @@ fn under_an_external_solver_a_road_input_is_not_held() {
             reference.push(own.state()[dynamics::Y1]);
         }
     }
-    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut sim = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     sim.enter_continuous_time().expect("continuous time");
     let mut x = *sim.state();
     let mut me = vec![];
     let h = 1e-4;
-    let eval_at = |sim: &mut Simulation, t: f64, x: &State| {
+    let eval_at = |sim: &mut QuarterCarRun, t: f64, x: &State| {
         let mut u = *sim.inputs();
         u.q_ext = bump(v * t);
         sim.set_inputs(u).expect("input");

@@ -3,7 +3,7 @@
 //! for the Wk filter and Simpson's rule on the stage integrands for the metric integrals,
 //! which is what RK4 does to states nothing depends on.
 
-use super::Simulation;
+use super::QuarterCarRun;
 use crate::contact::Contact;
 use crate::dynamics::{self, N_INT, State};
 use crate::error::SimError;
@@ -23,7 +23,7 @@ fn non_finite_state(x: &State, t: f64, end: f64) -> Option<SimError> {
     })
 }
 
-impl Simulation {
+impl QuarterCarRun {
     /// The general step from the current state (its first stage in `now`) to `end` s, a grid
     /// point when `on_grid`. The step crosses no slope break of the road before `end`;
     /// `next_node` is the next one from the current position (m), up to which the point soil's

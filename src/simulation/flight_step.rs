@@ -2,7 +2,7 @@
 //! exact propagator of the linear flight dynamics and the Wk filter (`crate::flight`), taken
 //! only where the wheel is shown to stay clear of the ground over the step.
 
-use super::Simulation;
+use super::QuarterCarRun;
 use crate::contact::Contact;
 use crate::dynamics::{self, N_INT};
 use crate::flight::{FlightPropagator, N_LIN};
@@ -13,7 +13,7 @@ use crate::terrain::TimeGrid;
 /// (covers the error of the quadratic clearance prediction, about jerk*h^3/6 ~ 1e-7 m).
 pub(super) const FLIGHT_MARGIN: f64 = 1e-5;
 
-impl Simulation {
+impl QuarterCarRun {
     /// The flight propagators for the current suspension, where the contact model uses them.
     pub(super) fn flight_propagator(&self) -> Option<FlightPropagator> {
         match self.contact {

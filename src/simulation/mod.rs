@@ -5,7 +5,7 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | this one | the [`Simulation`] record, its accessors, the inputs and the tunable suspension, the evaluation of the current instant |
+//! | this one | the [`QuarterCarRun`] record, its accessors, the inputs and the tunable suspension, the evaluation of the current instant |
 //! | `start` | the static equilibrium, its linearisation ([`Statics`]) and the stability check at `h_max` |
 //! | `stepping` | the time grid and the step control: where each internal step ends, and why |
 //! | `etdrk4_step` | the general step: the four ETDRK4 stages of the right-hand side and their combination (`crate::scheme`) |
@@ -15,7 +15,7 @@
 //! | `continuous` | the run under an external solver (Model Exchange): time and states set from outside, derivatives, event indicators, event updates, accepted points |
 
 // Defined before the submodules, which use it.
-/// The right-hand side's view of a [`Simulation`] `$s`, borrowing its fields one by one (so
+/// The right-hand side's view of a [`QuarterCarRun`] `$s`, borrowing its fields one by one (so
 /// that a stage can be written straight into another field, e.g. `now`).
 macro_rules! environment {
     ($s:ident) => {
@@ -71,7 +71,8 @@ struct Peaks {
     z: f64,
 }
 
-/// A running simulation of the quarter car.
+/// A run of the quarter car: its simulation from the static start (the rover's corner and
+/// chassis have theirs, `CornerRun` and `ChassisRun`).
 ///
 /// Its dynamic state (what an FMU state saves, `saved_state`) is the time, the state vector,
 /// the inputs, the tunable suspension, the running-RMS history, the peaks, the time-filter
@@ -79,7 +80,7 @@ struct Peaks {
 /// parameters and that state: the instant `now`, the schemes' coefficients, the grid position
 /// and the anchor of the current `advance`.
 #[derive(Clone, Debug)]
-pub struct Simulation {
+pub struct QuarterCarRun {
     /// What the quarter car is made of (its suspension as last tuned).
     spec: QuarterCarSpec,
     /// The right-hand side's coefficients (the suspension as last tuned).
@@ -146,7 +147,7 @@ pub struct Simulation {
     continuous: Option<ContinuousTime>,
 }
 
-impl Simulation {
+impl QuarterCarRun {
     /// The inputs the run started with (they define the static equilibrium and the modes; an
     /// FMU state is restored into a simulation started with them).
     pub fn initial_inputs(&self) -> &Inputs {
@@ -272,7 +273,7 @@ impl Simulation {
         Self::full_stage_at(env, t, &lin, x[dynamics::X])
     }
 
-    /// [`Simulation::full_stage`] for the state given as `[y1, v1, y2, v2, Wk states]`
+    /// [`QuarterCarRun::full_stage`] for the state given as `[y1, v1, y2, v2, Wk states]`
     /// (`flight::N_LIN` values) and distance travelled `x` m.
     #[inline(always)]
     fn full_stage_at(env: &mut Environment<'_>, t: f64, lin: &[f64; N_LIN], x: f64) -> Stage {

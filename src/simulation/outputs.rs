@@ -1,14 +1,14 @@
 //! The outputs of the current instant: the dynamic ones from the state, the instant `now` and
 //! the peaks, the calculated parameters from the static analysis.
 
-use super::Simulation;
+use super::QuarterCarRun;
 use crate::contact::{Contact, ContactForce};
 use crate::dynamics;
 use crate::jacobian::{self, Jacobian, NU, NotProvided, OutputDerivatives};
 use crate::outputs::{Calculated, Outputs, Readout};
 use crate::terramechanics::LoadLaw;
 
-impl Simulation {
+impl QuarterCarRun {
     /// The contact evaluation at the current time.
     pub fn contact_now(&self) -> &ContactForce {
         &self.now.instant.contact

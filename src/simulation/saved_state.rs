@@ -1,5 +1,5 @@
-//! The dynamic state of a run apart from its derived caches: what [`Simulation::save`]
-//! writes, what [`Simulation::restore`] reads back and checks, and the restart point that an
+//! The dynamic state of a run apart from its derived caches: what [`QuarterCarRun::save`]
+//! writes, what [`QuarterCarRun::restore`] reads back and checks, and the restart point that an
 //! `advance` which fails returns to.
 //!
 //! Saved: the grid's start time, the time, the state vector, the inputs, the tunable
@@ -9,7 +9,7 @@
 //! schemes' coefficients and the flight propagators (from the suspension), the soil's cached
 //! pressures and block bounds, the grid position and the current instant.
 
-use super::{ContinuousTime, Peaks, Simulation};
+use super::{ContinuousTime, Peaks, QuarterCarRun};
 use crate::codec::{ByteReader, ByteWriter};
 use crate::contact::Contact;
 use crate::dynamics::{self, NS};
@@ -48,8 +48,8 @@ impl Restart {
     }
 }
 
-impl Simulation {
-    /// Marks the current dynamic state as the one [`Simulation::return_to_restart`] comes back
+impl QuarterCarRun {
+    /// Marks the current dynamic state as the one [`QuarterCarRun::return_to_restart`] comes back
     /// to (written in place: this runs at every advance).
     #[inline(always)]
     pub(super) fn restart_point(&mut self) {
@@ -63,7 +63,7 @@ impl Simulation {
         r.terrain = self.terrain.mark();
     }
 
-    /// Returns to the state of the last [`Simulation::restart_point`], bit for bit (the
+    /// Returns to the state of the last [`QuarterCarRun::restart_point`], bit for bit (the
     /// instant is evaluated again from it: a pure function of the state, time, inputs and soil
     /// memory).
     pub(super) fn return_to_restart(&mut self) {
@@ -330,7 +330,7 @@ impl Simulation {
         Ok(())
     }
 
-    /// [`Simulation::check_restored`] of a run under an external solver, whose state vector
+    /// [`QuarterCarRun::check_restored`] of a run under an external solver, whose state vector
     /// the solver sets (any finite one is valid, trial states included): its time not before
     /// the start, the running-RMS samples taken at the grid points up to its last accepted
     /// point, the road node ahead one of the road's nodes next to X, the terrain's derived

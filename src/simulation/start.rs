@@ -3,7 +3,7 @@
 //! explicit stages are stable at `h_max`.
 
 use super::stepping::FAST_CONTACT_STEP;
-use super::{Peaks, Restart, Simulation};
+use super::{Peaks, QuarterCarRun, Restart};
 use crate::contact::Contact;
 use crate::dynamics::{self, Coefficients, NS, Stage};
 use crate::error::SimError;
@@ -96,15 +96,19 @@ fn check_stability(spec: &QuarterCarSpec, k_soil: f64, c_soil: f64) -> Result<()
     Ok(())
 }
 
-impl Simulation {
+impl QuarterCarRun {
     /// A simulation of `spec` with the default inputs, starting at t = 0 s.
-    pub fn new(spec: &QuarterCarSpec) -> Result<Simulation, SimError> {
-        Simulation::start(spec, Inputs::default(), 0.0)
+    pub fn new(spec: &QuarterCarSpec) -> Result<QuarterCarRun, SimError> {
+        QuarterCarRun::start(spec, Inputs::default(), 0.0)
     }
 
     /// A simulation of `spec` with `inputs`, starting at static equilibrium at time `t0` s.
     /// Checks the quarter car's rules ([`QuarterCarSpec::validate`]) and the inputs.
-    pub fn start(spec: &QuarterCarSpec, inputs: Inputs, t0: f64) -> Result<Simulation, SimError> {
+    pub fn start(
+        spec: &QuarterCarSpec,
+        inputs: Inputs,
+        t0: f64,
+    ) -> Result<QuarterCarRun, SimError> {
         spec.validate()?;
         inputs.validate()?;
         if !t0.is_finite() {
@@ -178,7 +182,7 @@ impl Simulation {
         x[dynamics::Y2] = y2;
         x[dynamics::Y1] = y2 + d_static;
         x[dynamics::X] = x0;
-        let mut sim = Simulation {
+        let mut sim = QuarterCarRun {
             spec: *spec,
             coef,
             inputs,

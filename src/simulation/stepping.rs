@@ -52,7 +52,7 @@
 //! `super::start`), and the benchmark (`src/bin/bench.rs`) measures the error against a
 //! converged reference run.
 
-use super::Simulation;
+use super::QuarterCarRun;
 use super::flight_step::FLIGHT_MARGIN;
 use crate::contact::Contact;
 use crate::dynamics::{self, Instant};
@@ -92,7 +92,7 @@ pub(super) const FAST_CONTACT_STEP: f64 = 0.5;
 /// not split it (the singularity then lies at the step boundary already, to that fraction).
 const EVENT_MIN_STEP: f64 = 1e-3;
 
-impl Simulation {
+impl QuarterCarRun {
     /// Advances from the current time to exactly `t + h` s (`t` is the master's communication
     /// point; it must be the current time up to rounding, checked by the caller). On error
     /// (an internal step whose state would not be finite, named in the error) nothing changes:
@@ -101,14 +101,14 @@ impl Simulation {
         self.advance_checked(t, h, |_| Ok(()))
     }
 
-    /// [`Simulation::advance`], kept only if `accept` approves the simulation it reaches (e.g.
+    /// [`QuarterCarRun::advance`], kept only if `accept` approves the simulation it reaches (e.g.
     /// its outputs); otherwise, as on any error of the advance, the simulation returns to
     /// exactly where it was at the call, and the error is returned.
     pub fn advance_checked(
         &mut self,
         t: f64,
         h: f64,
-        accept: impl FnOnce(&Simulation) -> Result<(), SimError>,
+        accept: impl FnOnce(&QuarterCarRun) -> Result<(), SimError>,
     ) -> Result<(), SimError> {
         self.restart_point();
         let result = self.advance_in_place(t, h).and_then(|()| accept(self));
@@ -118,7 +118,7 @@ impl Simulation {
         result
     }
 
-    /// The body of [`Simulation::advance`]: on error the state is undefined (its caller
+    /// The body of [`QuarterCarRun::advance`]: on error the state is undefined (its caller
     /// returns to the start).
     #[inline(always)]
     fn advance_in_place(&mut self, t: f64, h: f64) -> Result<(), SimError> {

@@ -4,12 +4,12 @@ use crate::dynamics::{self, NS};
 use crate::outputs::Readout;
 use crate::params::{ContactModel, Inputs, Params, RoadMethod};
 use crate::road::RoadClass;
-use crate::simulation::Simulation;
+use crate::simulation::QuarterCarRun;
 use crate::terramechanics::LoadLaw;
 
-fn run(p: &Params, duration: f64, dt: f64) -> (Simulation, Vec<(f64, Readout)>) {
+fn run(p: &Params, duration: f64, dt: f64) -> (QuarterCarRun, Vec<(f64, Readout)>) {
     let mut sim =
-        Simulation::new(&p.quarter_car().expect("valid parameters")).expect("valid scenario");
+        QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("valid scenario");
     let n = (duration / dt).round() as usize;
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
@@ -37,7 +37,7 @@ fn starts_at_static_equilibrium_for_every_contact_model() {
             ..Inputs::default()
         };
         let sim =
-            Simulation::start(&p.quarter_car().expect("valid parameters"), rest, 0.0).unwrap();
+            QuarterCarRun::start(&p.quarter_car().expect("valid parameters"), rest, 0.0).unwrap();
         let o = sim.outputs();
         let w = p.weight();
         assert!(
@@ -68,7 +68,7 @@ fn static_sinkage_of_each_load_law_matches_model_md() {
             g,
             ..Params::default()
         };
-        let sim = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
+        let sim = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).unwrap();
         let got = sim.statics().z0;
         assert!((got - z0).abs() < 0.05e-3, "{law:?} g={g}: {got}");
         // The wheel sits at q(0) + r - z0.
@@ -81,7 +81,8 @@ fn static_sinkage_of_each_load_law_matches_model_md() {
 fn linearised_modes_match_model_md() {
     // Soil, paper law: eigenvalues about -416 and -1.12 rad/s and a bounce mode at 2.12 Hz,
     // damping ratio 0.16; linearised soil stiffness 29 890 N/m.
-    let sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters")).unwrap();
+    let sim =
+        QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters")).unwrap();
     let st = sim.statics();
     assert!(
         (st.k_soil - 29_890.0).abs() < 0.005 * 29_890.0,
@@ -153,7 +154,7 @@ fn result_does_not_depend_on_how_the_caller_slices_time() {
 
 /// Total mechanical energy of the undamped system on a flat road: kinetic + spring + gravity
 /// (the weight acts on the wheel in this formulation) + elastic soil energy int_0^z Fz dz.
-fn energy(sim: &Simulation, p: &Params) -> f64 {
+fn energy(sim: &QuarterCarRun, p: &Params) -> f64 {
     let x = sim.state();
     let z = sim.contact_now().sinkage.max(0.0);
     let ks = p.ks();
@@ -175,7 +176,7 @@ fn undamped_soil_oscillation_conserves_energy() {
         ..Params::default()
     };
     // Static with a 100 N pull on the sprung mass, then released.
-    let mut sim = Simulation::start(
+    let mut sim = QuarterCarRun::start(
         &p.quarter_car().expect("valid parameters"),
         Inputs {
             f_ext: 100.0,
@@ -185,7 +186,7 @@ fn undamped_soil_oscillation_conserves_energy() {
     )
     .unwrap();
     let e_eq = {
-        let s0 = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
+        let s0 = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).unwrap();
         energy(&s0, &p)
     };
     sim.set_inputs(Inputs::default()).unwrap();
@@ -222,7 +223,7 @@ fn harsh_roads_never_give_negative_force_or_nan() {
                 road_class: class,
                 ..Params::default()
             };
-            let mut sim = Simulation::start(
+            let mut sim = QuarterCarRun::start(
                 &p.quarter_car().expect("valid parameters"),
                 Inputs {
                     v: speed,
@@ -292,7 +293,7 @@ fn state_round_trips_through_bytes() {
             let (mut a, _) = run(&p, 1.0, 1e-3);
             let mut w = crate::codec::ByteWriter::new();
             a.save(&mut w);
-            let mut b = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
+            let mut b = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).unwrap();
             b.restore(&mut crate::codec::ByteReader::new(&w.buf))
                 .unwrap();
             for i in 0..500 {
@@ -330,7 +331,7 @@ fn every_road_method_runs_and_external_road_moves_the_wheel() {
         road_method: RoadMethod::External,
         ..Params::default()
     };
-    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
+    let mut sim = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).unwrap();
     let y0 = sim.state()[dynamics::Y2];
     sim.advance(0.0, 0.5).unwrap();
     assert!(
@@ -453,7 +454,7 @@ fn extremes_of_every_parameter_range_stay_finite_on_the_harshest_road() {
                 ..Inputs::default()
             };
             let mut sim =
-                Simulation::start(&p.quarter_car().expect("valid parameters"), inputs, 0.0)
+                QuarterCarRun::start(&p.quarter_car().expect("valid parameters"), inputs, 0.0)
                     .unwrap_or_else(|e| panic!("{cm:?} {label}: {e}"));
             runs += 1;
             for i in 0..1000 {
@@ -489,7 +490,7 @@ fn too_stiff_for_h_max_is_an_error_that_names_the_step_that_works() {
         kt: 1e10,
         ..Params::default()
     };
-    let e = Simulation::new(&stiff.quarter_car().expect("valid parameters"))
+    let e = QuarterCarRun::new(&stiff.quarter_car().expect("valid parameters"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -506,7 +507,7 @@ fn too_stiff_for_h_max_is_an_error_that_names_the_step_that_works() {
         h_max: limit * 0.9,
         ..stiff.clone()
     };
-    let mut sim = Simulation::new(&ok.quarter_car().expect("valid parameters")).unwrap();
+    let mut sim = QuarterCarRun::new(&ok.quarter_car().expect("valid parameters")).unwrap();
     for i in 0..200 {
         sim.advance(i as f64 * 1e-3, 1e-3).unwrap();
     }
@@ -519,7 +520,7 @@ fn too_stiff_for_h_max_is_an_error_that_names_the_step_that_works() {
         k_e: 1e12,
         ..Params::default()
     };
-    let e = Simulation::new(&hyst.quarter_car().expect("valid parameters"))
+    let e = QuarterCarRun::new(&hyst.quarter_car().expect("valid parameters"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("h_max"), "{e}");
@@ -541,9 +542,9 @@ fn a_refused_advance_leaves_the_simulation_exactly_as_it_was() {
                 ..Params::default()
             };
             let mut tried =
-                Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+                QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
             let mut plain =
-                Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+                QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
             let mut t = 0.0;
             for (i, h) in [1e-3, 0.25, 3.7e-4, 1.3, 1e-3, 0.02, 25.0, 1e-3]
                 .into_iter()
@@ -583,7 +584,7 @@ fn a_step_that_overflows_names_the_state_and_changes_nothing() {
     // A sprung mass 1e300 m above the wheel: finite, but the squared acceleration of the next
     // step is not (injected: no valid setting of the parameters and inputs gets there).
     let p = Params::default();
-    let mut sim = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start");
+    let mut sim = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start");
     sim.advance(0.0, 0.01).expect("step");
     sim.inject_state(dynamics::Y1, 1e300);
     let before = sim.outputs();

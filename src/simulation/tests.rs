@@ -7,8 +7,8 @@ use crate::params::{ContactModel, Params};
 
 /// a1 every 1 ms over `duration` s of the default scenario with `params`.
 fn a1_series(params: &Params, duration: f64) -> Vec<f64> {
-    let mut sim =
-        Simulation::new(&params.quarter_car().expect("valid parameters")).expect("valid scenario");
+    let mut sim = QuarterCarRun::new(&params.quarter_car().expect("valid parameters"))
+        .expect("valid scenario");
     let n = (duration / 1e-3).round() as usize;
     (0..n)
         .map(|i| {
@@ -85,8 +85,8 @@ fn distance_travelled_does_not_depend_on_the_internal_step() {
         h_max: p.h_max / 8.0,
         ..p.clone()
     };
-    let mut a = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
-    let mut b = Simulation::new(&fine.quarter_car().expect("valid parameters")).unwrap();
+    let mut a = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).unwrap();
+    let mut b = QuarterCarRun::new(&fine.quarter_car().expect("valid parameters")).unwrap();
     for i in 0..3000 {
         let t = i as f64 * 1e-3;
         a.advance(t, 1e-3).unwrap();
@@ -116,10 +116,12 @@ fn a_wheel_started_at_x0_rolls_the_road_from_there() {
             v,
             ..Inputs::default()
         };
-        let mut a = Simulation::start(&front.quarter_car().expect("valid parameters"), inputs, 0.0)
-            .expect("front");
-        let mut b = Simulation::start(&rear.quarter_car().expect("valid parameters"), inputs, 0.0)
-            .expect("rear");
+        let mut a =
+            QuarterCarRun::start(&front.quarter_car().expect("valid parameters"), inputs, 0.0)
+                .expect("front");
+        let mut b =
+            QuarterCarRun::start(&rear.quarter_car().expect("valid parameters"), inputs, 0.0)
+                .expect("rear");
         assert_eq!(b.state()[dynamics::X], -2.5);
         let q_front_start = a.outputs().dynamic.q;
         let mut saved = ByteWriter::new();
@@ -143,12 +145,14 @@ fn a_wheel_started_at_x0_rolls_the_road_from_there() {
         // A saved run of the rear wheel restores (its position is within reach of X0), and
         // one whose X0 is forged away from its position does not.
         // (At 0.4 s the rear wheel is at X = -1.5 m.)
-        let mut c = Simulation::start(&rear.quarter_car().expect("valid parameters"), inputs, 0.0)
-            .expect("rear again");
+        let mut c =
+            QuarterCarRun::start(&rear.quarter_car().expect("valid parameters"), inputs, 0.0)
+                .expect("rear again");
         c.restore(&mut ByteReader::new(&saved.buf))
             .expect("restores");
-        let mut d = Simulation::start(&front.quarter_car().expect("valid parameters"), inputs, 0.0)
-            .expect("front again");
+        let mut d =
+            QuarterCarRun::start(&front.quarter_car().expect("valid parameters"), inputs, 0.0)
+                .expect("front again");
         let e = d.restore(&mut ByteReader::new(&saved.buf)).unwrap_err();
         assert!(e.contains("and X0 = 0 m"), "{cm:?}: {e}");
     }
@@ -163,8 +167,8 @@ fn exact_flight_steps_agree_with_the_general_step() {
             contact_model: cm,
             ..Params::default()
         };
-        let mut with = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
-        let mut without = Simulation::new(&p.quarter_car().expect("valid parameters")).unwrap();
+        let mut with = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).unwrap();
+        let mut without = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).unwrap();
         assert!(with.flight.is_some());
         without.flight = None;
         let (mut e, mut r, mut airborne) = (0.0, 0.0, 0);
@@ -196,7 +200,7 @@ fn hysteretic_soil_converges_at_second_order() {
 
 #[test]
 fn set_suspension_refreshes_the_stepping_schemes() {
-    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+    let mut sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
         .expect("start");
     sim.set_suspension(8000.0, 3000.0)
         .expect("valid suspension");
@@ -206,7 +210,7 @@ fn set_suspension_refreshes_the_stepping_schemes() {
             c: 3000.0,
             ..Params::default()
         };
-        Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start")
+        QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start")
     };
     let lambda = dynamics::damper_rate(&fresh.coef);
     assert_eq!(sim.modes.lambda, lambda);
@@ -221,13 +225,13 @@ fn set_suspension_refreshes_the_stepping_schemes() {
 fn a_restored_state_continues_bit_for_bit_and_one_of_another_grid_is_refused() {
     // The grid position kept between calls of advance must follow a restored time.
     let p = Params::default();
-    let mut a = Simulation::start(
+    let mut a = QuarterCarRun::start(
         &p.quarter_car().expect("valid parameters"),
         Inputs::default(),
         1.75e-3,
     )
     .expect("start a");
-    let mut b = Simulation::start(
+    let mut b = QuarterCarRun::start(
         &p.quarter_car().expect("valid parameters"),
         Inputs::default(),
         1.75e-3,
@@ -252,7 +256,7 @@ fn a_restored_state_continues_bit_for_bit_and_one_of_another_grid_is_refused() {
         assert_eq!(a.outputs().bits(), b.outputs().bits(), "t = {t}");
     }
     // A run started at another time has another grid: its states do not fit.
-    let mut c = Simulation::new(&p.quarter_car().expect("valid parameters")).expect("start c");
+    let mut c = QuarterCarRun::new(&p.quarter_car().expect("valid parameters")).expect("start c");
     let e = c.restore(&mut ByteReader::new(&w.buf)).unwrap_err();
     assert!(
         e.contains("time grid starts at 0.00175 s, its experiment at 0 s"),
@@ -263,7 +267,7 @@ fn a_restored_state_continues_bit_for_bit_and_one_of_another_grid_is_refused() {
 #[test]
 fn tuning_the_suspension_changes_only_the_calculated_parameters() {
     // At a given state, the outputs that change with the state stay; the modes move.
-    let mut sim = Simulation::new(&Params::default().quarter_car().expect("valid parameters"))
+    let mut sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
         .expect("start");
     sim.advance(0.0, 0.1).expect("step");
     let a = sim.outputs();

@@ -1,7 +1,7 @@
 //! The physics core driven directly, with the same communication steps as an FMU run, to
 //! compare against.
 
-use lunar_rover::{ContactModel, Inputs, Params, Simulation};
+use lunar_rover::{ContactModel, Inputs, Params, QuarterCarRun};
 
 use super::run::Trace;
 
@@ -24,19 +24,20 @@ pub fn params_with(contact: ContactModel) -> Params {
 /// recording `names` at the start and after every step.
 pub fn core_trace(params: &Params, inputs: Inputs, steps: &[(f64, f64)], names: &[&str]) -> Trace {
     let t0 = steps.first().map_or(0.0, |s| s.0);
-    let mut sim = Simulation::start(&params.quarter_car().expect("valid parameters"), inputs, t0)
-        .unwrap_or_else(|e| panic!("Simulation::start: {e:?}"));
+    let mut sim =
+        QuarterCarRun::start(&params.quarter_car().expect("valid parameters"), inputs, t0)
+            .unwrap_or_else(|e| panic!("QuarterCarRun::start: {e:?}"));
     let mut trace = Trace::new(names);
     trace.push(t0, record(&sim, names));
     for &(t, h) in steps {
         sim.advance(t, h)
-            .unwrap_or_else(|e| panic!("Simulation::advance({t}, {h}): {e:?}"));
+            .unwrap_or_else(|e| panic!("QuarterCarRun::advance({t}, {h}): {e:?}"));
         trace.push(t + h, record(&sim, names));
     }
     trace
 }
 
-fn record(sim: &Simulation, names: &[&str]) -> Vec<f64> {
+fn record(sim: &QuarterCarRun, names: &[&str]) -> Vec<f64> {
     let out = sim.outputs();
     names
         .iter()

@@ -4,10 +4,10 @@
 //! is rebuilt from its parameters and initial inputs, its dynamic state restored and checked
 //! as a state this run can be in, and its outputs derived from it (never read).
 
-use crate::checked::CheckedSimulation;
+use crate::checked::CheckedQuarterCarRun;
 use crate::model_description::{self as md, BaseKind, BaseType, Causality};
 use crate::params::{Inputs, Params};
-use crate::simulation::Simulation;
+use crate::simulation::QuarterCarRun;
 use fmi2::export::codec::{ByteReader, ByteWriter};
 use fmi2::export::instance::within_declared_bounds;
 
@@ -30,7 +30,7 @@ fn int_params() -> impl Iterator<Item = usize> {
 }
 
 /// Writes the parameters, the inputs and the run (if any).
-pub fn save(params: &Params, inputs: &Inputs, run: Option<&Simulation>, p: &mut ByteWriter) {
+pub fn save(params: &Params, inputs: &Inputs, run: Option<&QuarterCarRun>, p: &mut ByteWriter) {
     p.u32(real_params().count() as u32);
     for i in real_params() {
         p.f64(params.real(i).unwrap_or(0.0));
@@ -54,7 +54,7 @@ pub fn save(params: &Params, inputs: &Inputs, run: Option<&Simulation>, p: &mut 
 pub fn load(
     r: &mut ByteReader<'_>,
     start: f64,
-) -> Result<(Params, Inputs, Option<CheckedSimulation>), String> {
+) -> Result<(Params, Inputs, Option<CheckedQuarterCarRun>), String> {
     let mut params = Params::default();
     let nreal = r.u32()? as usize;
     if nreal != real_params().count() {
@@ -93,7 +93,7 @@ pub fn load(
             // and the modes), then its dynamic state, current inputs included, is restored.
             let initial = Inputs::load(r)?;
             let spec = params.quarter_car().map_err(|e| e.to_string())?;
-            let mut sim = Simulation::start(&spec, initial, start).map_err(|e| e.to_string())?;
+            let mut sim = QuarterCarRun::start(&spec, initial, start).map_err(|e| e.to_string())?;
             sim.restore(r)?;
             if sim.inputs() != &inputs {
                 return Err(
@@ -104,9 +104,9 @@ pub fn load(
             // (under Model Exchange when next read: any finite state vector may have been set
             // by the solver).
             let sim = if sim.continuous_time().is_some() {
-                CheckedSimulation::new_continuous(sim)
+                CheckedQuarterCarRun::new_continuous(sim)
             } else {
-                CheckedSimulation::new(sim)
+                CheckedQuarterCarRun::new(sim)
                     .map_err(|e| format!("it is no state of this model: {e}"))?
             };
             Some(sim)
