@@ -232,6 +232,39 @@ impl Corner {
         }
     }
 
+    /// The contact part of [`Corner::wheel`] alone: the contact of the wheel at (`y2` m, `v2`
+    /// m/s) at time `t` s, the vehicle's reference point at `x` m, forward speed `v` m/s and
+    /// slip `s`. For a cut of the vehicle at the wheel spindle: the terrain's side, which takes
+    /// the spindle's motion and gives the contact force.
+    pub fn contact_at(
+        &mut self,
+        t: f64,
+        (y2, v2): (f64, f64),
+        x: f64,
+        v: f64,
+        s: f64,
+    ) -> ContactForce {
+        let w = WheelState {
+            x: self.wheel_position(x),
+            y2,
+            v2,
+            v,
+            s,
+            t,
+        };
+        let r = self.params.r;
+        self.contact.force(r, &w, &mut self.terrain, &self.grid)
+    }
+
+    /// Sets the external road (road method `External`; ignored otherwise) to the height `q`
+    /// m at time `t` s, changing at `rate` m/s: a road the caller knows as a function of
+    /// distance sampled exactly at an evaluation (with `rate` its slope times the speed), so
+    /// that the contact's damping sees the road's rate as on a profile road.
+    pub fn set_road_sample(&mut self, q: f64, rate: f64, t: f64) {
+        self.terrain.set_external(q);
+        self.terrain.set_external_rate(rate, t);
+    }
+
     /// Sets the external road height (road method `External`; ignored otherwise), m, held
     /// until the next call.
     pub fn set_road_input(&mut self, q_ext: f64) {

@@ -334,3 +334,48 @@ fn a_small_wheel_and_a_slipping_wong_reece_wheel_start_at_rest() {
     assert!(a2.abs() < 1e-9, "wheel acceleration at the start {a2}");
     assert_eq!(m.get_real(index("F")).unwrap(), 0.0);
 }
+
+#[test]
+fn the_contact_alone_is_the_contact_of_the_wheel_evaluation() {
+    // The spindle cut's terrain side must give the same force as the whole corner's
+    // evaluation at the same wheel state, on both contacts and off the static state.
+    for contact_model in [ContactModel::Soil, ContactModel::Rigid] {
+        let p = Params {
+            contact_model,
+            ..Params::default()
+        };
+        let mut c = Corner::new(&p, -2.29, Track::Right, (0.0, 0.0)).expect("corner");
+        let y2 = c.static_height() - 0.004;
+        let mut loaded = 0;
+        for (t, x, v2) in [(0.0, 0.0, 0.0), (0.37, 1.03, -0.2), (1.5, 4.2, 0.31)] {
+            let e = c.wheel(t, (0.01, 0.02), (y2, v2), x, 2.78, 0.1);
+            let f = c.contact_at(t, (y2, v2), x, 2.78, 0.1);
+            assert_eq!(e.contact, f, "{contact_model:?} at t = {t}");
+            loaded += usize::from(f.fz > 0.0);
+        }
+        assert!(loaded > 0, "{contact_model:?}: in contact somewhere");
+    }
+}
+
+#[test]
+fn a_road_sample_gives_the_contact_that_height_and_rate() {
+    // On the external road, a sample (q, rate) at t: the ground is q at t, and the soil's
+    // damping sees the rate (the sinkage rate rises by the road's rate).
+    let p = Params {
+        road_method: crate::params::RoadMethod::External,
+        ..Params::default()
+    };
+    let mut c = Corner::new(&p, 0.0, Track::Left, (0.0, 0.0)).expect("corner");
+    let y2 = c.static_height();
+    let flat = c.contact_at(2.0, (y2, 0.0), 5.0, 2.78, 0.0);
+    c.set_road_sample(0.003, 0.05, 2.0);
+    let raised = c.contact_at(2.0, (y2, 0.0), 5.0, 2.78, 0.0);
+    assert_eq!(raised.ground, 0.003);
+    assert!((raised.sinkage - flat.sinkage - 0.003).abs() < 1e-15);
+    assert!((raised.rate - flat.rate - 0.05).abs() < 1e-15);
+    assert!(raised.fz > flat.fz);
+    // Held again: the rate is gone.
+    c.set_road_input(0.003);
+    let held = c.contact_at(2.0, (y2, 0.0), 5.0, 2.78, 0.0);
+    assert_eq!(held.rate, flat.rate);
+}
