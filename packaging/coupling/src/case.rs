@@ -3,6 +3,7 @@
 //! rigid), each a [`RoverSetup`] so that every design and the monolithic reference run the
 //! same vehicle.
 
+use lunar_rover::math;
 use lunar_rover::model_description::enums::{CornerContactModel, CornerRoadMethod};
 use lunar_rover::model_description::rover_corner::Inputs as CornerInputs;
 use lunar_rover::rover::corner::Corner;
@@ -128,7 +129,11 @@ impl Case {
 
     /// Duration, s (1 s standing).
     pub fn stop(&self) -> f64 {
-        if self.standing { 1.0 } else { self.setup().stop }
+        if self.standing {
+            1.0
+        } else {
+            self.setup().stop
+        }
     }
 
     /// The four corners FL, FR, RL, RR of the vehicle, each at its static equilibrium.
@@ -169,8 +174,8 @@ pub fn bump(x: f64) -> (f64, f64) {
     }
     let w = 2.0 * std::f64::consts::PI;
     (
-        0.5 * BUMP_HEIGHT * (1.0 - (w * u).cos()),
-        0.5 * BUMP_HEIGHT * w / BUMP_LENGTH * (w * u).sin(),
+        0.5 * BUMP_HEIGHT * (1.0 - math::cos(w * u)),
+        0.5 * BUMP_HEIGHT * w / BUMP_LENGTH * math::sin(w * u),
     )
 }
 

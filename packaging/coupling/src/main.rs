@@ -1,10 +1,13 @@
 //! `lunar_coupling_study`: the rover's co-simulation coupling designs measured against the
-//! monolithic rover of the same vehicle (see `RESULTS.md` next to this crate).
+//! monolithic rover of the same vehicle; the results and the recommendation are
+//! `packaging/coupling/RESULTS.md`.
 //!
-//! `cargo run --release -p lunar_coupling_study` runs the default study (every design on the
-//! main cases at every step and order, the other cases at 10 and 1 ms) and writes
-//! `packaging/coupling/RESULTS.md`; `-- --full` runs every case at every step; `-- --out FILE`
-//! writes elsewhere.
+//! `cargo run --release -p lunar_coupling_study` runs every design in every transfer order on
+//! the LRV body's four cases at every step and on the decoupled body's at 10 and 1 ms (about 2
+//! minutes on the 2-core machine) and writes `packaging/coupling/RESULTS.md`; `-- --full` runs
+//! every case at every step (about 2.5 minutes; the committed RESULTS.md); `-- --out FILE`
+//! writes elsewhere; `-- --reference-check` gives the monolithic reference's own error alone.
+//! `COUPLING_DESIGNS=a1,e4` and `COUPLING_CASES=0,4` (indices into the case list) narrow a run.
 
 mod case;
 mod master;
@@ -22,9 +25,7 @@ fn main() {
         .position(|a| a == "--out")
         .and_then(|i| args.get(i + 1))
         .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| {
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("RESULTS.md")
-        });
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("RESULTS.md"));
     let text = if args.iter().any(|a| a == "--reference-check") {
         report::reference_check()
     } else {

@@ -66,7 +66,11 @@ impl Motion {
             return (self.z, self.v);
         }
         let tau = t - self.t0;
-        let bend = if self.curved { 0.5 * self.a * tau * tau } else { 0.0 };
+        let bend = if self.curved {
+            0.5 * self.a * tau * tau
+        } else {
+            0.0
+        };
         (self.z + self.dz * tau + bend, self.v + self.a * tau)
     }
 
@@ -76,7 +80,11 @@ impl Motion {
         if !self.extrapolated {
             return (0.0, 0.0);
         }
-        let bend = if self.curved { self.a * (t - self.t0) } else { 0.0 };
+        let bend = if self.curved {
+            self.a * (t - self.t0)
+        } else {
+            0.0
+        };
         (self.dz + bend, self.a)
     }
 
@@ -126,7 +134,7 @@ pub const DIVERGED: f64 = 1.0;
 impl Record {
     /// Takes `s` at time `t` s; false (and the time noted) if the run diverged.
     pub fn push(&mut self, t: f64, s: Sample) -> bool {
-        let bad = s.hpr.iter().any(|v| !(v.abs() <= DIVERGED))
+        let bad = s.hpr.iter().any(|v| v.is_nan() || v.abs() > DIVERGED)
             || s.force.iter().chain(&s.fz).any(|v| !v.is_finite());
         if bad {
             self.diverged = Some(t);
@@ -170,7 +178,9 @@ mod tests {
         };
         assert_eq!(e.at(1.0), (0.01, 0.2));
         let (z, v) = e.at(1.004);
-        assert!((z - (0.01 + 0.2 * 0.004)).abs() < 1e-16 && (v - (0.2 - 3.0 * 0.004)).abs() < 1e-15);
+        assert!(
+            (z - (0.01 + 0.2 * 0.004)).abs() < 1e-16 && (v - (0.2 - 3.0 * 0.004)).abs() < 1e-15
+        );
         assert_eq!(e.rates(1.004), (0.2, -3.0));
         // Curved: the height's rate is the velocity's ramp, and its tangent is the line.
         let c = Motion { curved: true, ..e };

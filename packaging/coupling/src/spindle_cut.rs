@@ -33,13 +33,13 @@ pub struct SpindleDesign {
     pub impulse: bool,
 }
 
-/// Step of the central difference of the contact force in time, s.
+/// Step of the central difference of the contact force in time before any step is known, s.
 const DIFF_T: f64 = 1e-6;
 
 /// What a terrain node outputs.
 #[derive(Clone, Copy, Debug, Default)]
 struct NodeSignals {
-    /// Contact force, N, and its time derivative along the node's input, N/s.
+    /// Contact force, N, and its rate along the node's input over the coming step, N/s.
     fz: f64,
     dfz: f64,
     /// dFz/dy2, N/m, and dFz/dv2, N*s/m.
@@ -66,9 +66,12 @@ struct Node {
     impulse: f64,
     /// Largest sub-step of that integral, s.
     h_max: f64,
+    /// The last step, s (0 before the first).
+    last_step: f64,
 }
 
 impl Node {
+    /// The contact force at `t` with the spindle at (`y2` m, `v2` m/s), N.
     fn contact(&mut self, t: f64, y2: f64, v2: f64) -> f64 {
         // The front axle's distance: the node integrates nothing else.
         let x = self.x_start + self.speed * t;
@@ -77,6 +80,23 @@ impl Node {
         self.corner
             .contact_at(t, (y2, v2), x, self.speed, self.slip)
             .fz
+    }
+
+    /// The contact force's rate at `t`: the secant over the coming step (as long as the last
+    /// one) along the tangent of the input, the road's own change over the step included. A
+    /// secant, not a derivative: on a rough road (the rigid wheel's envelope has corners) the
+    /// derivative at an instant says little about the step, and a stiff contact turns that
+    /// into large forces.
+    fn rate(&mut self, t: f64) -> f64 {
+        let d = if self.last_step > 0.0 {
+            self.last_step
+        } else {
+            DIFF_T
+        };
+        let line = self.input.tangent();
+        let (y1, v1) = line.at(t + d);
+        let (y0, v0) = line.at(t);
+        (self.contact(t + d, y1, v1) - self.contact(t, y0, v0)) / d
     }
 
     fn along(&mut self, t: f64) -> f64 {
@@ -89,7 +109,7 @@ impl Node {
         let (y, v) = self.input.at(t);
         NodeSignals {
             fz: self.contact(t, y, v),
-            dfz: (self.along(t + DIFF_T) - self.along(t - DIFF_T)) / (2.0 * DIFF_T),
+            dfz: self.rate(t),
             dfz_dy: (self.contact(t, y + DIFF_Y, v) - self.contact(t, y - DIFF_Y, v))
                 / (2.0 * DIFF_Y),
             dfz_dv: (self.contact(t, y, v + DIFF_V) - self.contact(t, y, v - DIFF_V))
@@ -112,6 +132,7 @@ impl Node {
             }
         }
         self.t += h;
+        self.last_step = h;
     }
 }
 
@@ -139,7 +160,7 @@ impl VehicleSide {
     fn derivative(&mut self, t: f64, x: &VehicleState) -> VehicleState {
         let me = self.clone_inputs();
         self.vehicle
-            .derivative(t, x, |_, i, y2, v2, _| me.contact(i, t, y2, v2))
+            .derivative(x, |_, i, y2, v2, _| me.contact(i, t, y2, v2))
     }
 
     /// The part of the side the prediction reads (so that the vehicle can be borrowed).
@@ -223,6 +244,7 @@ pub fn run(case: Case, design: SpindleDesign, order: Order, h: f64) -> Record {
             input: Motion::default(),
             impulse: 0.0,
             h_max: setup.corner.h_max,
+            last_step: 0.0,
         })
         .collect();
     let mut side = VehicleSide {
@@ -287,9 +309,14 @@ pub fn run(case: Case, design: SpindleDesign, order: Order, h: f64) -> Record {
         }
     };
     let mut record = Record::default();
-    // The nodes start with the static spindle motion (an FMU's start values).
+    // Both sides start at the static equilibrium (their FMUs' start values): the nodes with
+    // the static spindle height, the vehicle with the static contact forces. A vehicle whose
+    // force inputs started at zero would, in Jacobi order, send the wheels' free fall as the
+    // first step's spindle acceleration.
     for (i, n) in nodes.iter_mut().enumerate() {
         n.input.z = x[WHEELS + 2 * i];
+        side.inputs[i].s.fz = side.vehicle.corners[i].static_load();
+        side.inputs[i].s.used.z = x[WHEELS + 2 * i];
     }
     transfer(&mut side, &mut nodes);
     record.push(0.0, side.vehicle.sample(0.0, &side.x));

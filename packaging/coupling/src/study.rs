@@ -6,6 +6,7 @@ use crate::master::{Order, Record, SAMPLE_EVERY, schedule};
 use crate::spindle_cut::{self, SpindleDesign};
 use crate::suspension_cut::{self, Anchor, Prediction, SuspensionDesign};
 use crate::vehicle::{Sample, Vehicle};
+use lunar_rover::math;
 use std::time::Instant;
 
 /// The communication steps of the study, s.
@@ -152,16 +153,11 @@ pub fn designs(k: f64, c: f64) -> Vec<Design> {
         },
         Design {
             key: "e3",
-            label: "suspension cut, held, linearised wheel, impulse correction",
-            cut: sus_i(false, Prediction::Wheel, Anchor::Echo),
-        },
-        Design {
-            key: "e4",
             label: "spindle cut, held, contact partials, impulse correction",
             cut: spin_i(false, true),
         },
         Design {
-            key: "e5",
+            key: "e4",
             label: "spindle cut, rates, contact partials, impulse correction",
             cut: spin_i(true, true),
         },
@@ -263,13 +259,18 @@ pub struct Cell {
 /// and within 5 %; the error falling at least first order from 10 ms to 0.5 ms (observed
 /// order of the body's and the force's error at least 0.95: 20 times smaller).
 pub fn meets_target(cells: &[&Cell], spindle: bool) -> bool {
-    let at = |h: f64| cells.iter().find(|c| (c.step - h).abs() < 1e-12).map(|c| c.errors);
+    let at = |h: f64| {
+        cells
+            .iter()
+            .find(|c| (c.step - h).abs() < 1e-12)
+            .map(|c| c.errors)
+    };
     let (Some(e10), Some(e1), Some(e05)) = (at(0.01), at(0.001), at(0.0005)) else {
         return false;
     };
     let ok1 = e1.body() <= 0.005 && e1.force(spindle) <= 0.01;
     let ok10 = e10.body() <= 0.05 && e10.force(spindle) <= 0.05;
-    let order = |a: f64, b: f64| (a / b).ln() / 20f64.ln();
+    let order = |a: f64, b: f64| math::ln(a / b) / math::ln(20.0);
     // An error at the reference's own level (1e-6 of the peak-to-peak) cannot fall further.
     let falls = |a: f64, b: f64| a < 1e-6 || order(a, b) >= 0.95;
     ok1 && ok10 && falls(e10.body(), e05.body()) && falls(e10.force(spindle), e05.force(spindle))
@@ -278,5 +279,94 @@ pub fn meets_target(cells: &[&Cell], spindle: bool) -> bool {
 /// Observed order from the first to the last step of `cells` for error `f`.
 pub fn observed_order(cells: &[&Cell], f: impl Fn(&Errors) -> f64) -> f64 {
     let (a, b) = (cells[0], cells[cells.len() - 1]);
-    (f(&a.errors) / f(&b.errors)).ln() / (a.step / b.step).ln()
+    math::ln(f(&a.errors) / f(&b.errors)) / math::ln(a.step / b.step)
+}
+
+/// The static start of `design`: the LRV-class rover standing on the flat road for 1 s with
+/// `contact` at step `h` s, in every order. Returns whether every sample at t = 0 is exactly
+/// zero (motion and suspension forces) and the largest |heave|, |pitch|, |roll| (m, rad) over
+/// the runs (infinite if one diverged).
+pub fn static_start(design: &Design, contact: crate::case::ContactKind, h: f64) -> (bool, f64) {
+    let (mut exact, mut motion) = (true, 0.0f64);
+    for order in Order::ALL {
+        let r = design.run(Case::standing(contact), order, h);
+        if let Some(s0) = r.samples.first() {
+            exact &= s0.hpr.iter().chain(&s0.force).all(|v| *v == 0.0);
+        }
+        if r.diverged.is_some() {
+            motion = f64::INFINITY;
+        }
+        for s in &r.samples {
+            motion = s.hpr.iter().fold(motion, |m, v| m.max(v.abs()));
+        }
+    }
+    (exact, motion)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::{BodyKind, ContactKind, Road};
+
+    fn case(road: Road) -> Case {
+        Case {
+            road,
+            body: BodyKind::Lrv,
+            contact: ContactKind::Soil,
+            standing: false,
+        }
+    }
+
+    fn design(key: &str) -> Design {
+        let s = lunar_rover::rover::system::RoverSetup::default();
+        designs(s.chassis.k_coupling, s.chassis.c_coupling)
+            .into_iter()
+            .find(|d| d.key == key)
+            .expect("design")
+    }
+
+    #[test]
+    fn todays_design_gives_the_shipped_systems_error() {
+        // The README's table of LunarRover.ssp at 1 ms (Jacobi master): 0.014, 0.044, 0.033.
+        let c = case(Road::ClassC);
+        let e = Errors::of(&design("a1").run(c, Order::Jacobi, 1e-3), &reference(c));
+        for (got, want) in e.0[..3].iter().zip([0.014, 0.044, 0.033]) {
+            assert!((got - want).abs() < 6e-4, "{:?}", e.0);
+        }
+    }
+
+    #[test]
+    fn the_recommended_design_reaches_the_target_and_its_error_falls_with_the_step() {
+        let c = case(Road::Bump);
+        let r = reference(c);
+        for order in [Order::Jacobi, Order::MotionFirst] {
+            let e = |h: f64| Errors::of(&design("e4").run(c, order, h), &r);
+            let (e2, e1) = (e(2e-3), e(1e-3));
+            assert!(
+                e1.body() <= 0.005 && e1.force(true) <= 0.01,
+                "{order:?}: {e1:?}"
+            );
+            // At least first order: half the step, at most half the error.
+            assert!(e1.body() <= 0.5 * e2.body(), "{order:?}: {e2:?} {e1:?}");
+            assert!(
+                e1.force(true) <= 0.5 * e2.force(true),
+                "{order:?}: {e2:?} {e1:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn every_design_starts_at_the_exact_static_equilibrium() {
+        // Exact at t = 0 at any step; standing still, no drift at 1 ms, nor at 10 ms for the
+        // recommended design (a design unstable at 10 ms grows from the equilibrium's
+        // rounding: its instability, measured in the study, not a wrong start).
+        for d in designs(6260.0, 5753.0) {
+            let (exact, _) = static_start(&d, ContactKind::Soil, 0.01);
+            assert!(exact, "{}", d.key);
+            let (exact, drift) = static_start(&d, ContactKind::Soil, 0.001);
+            assert!(exact && drift < 1e-9, "{}: {drift:e}", d.key);
+        }
+        let (_, drift) = static_start(&design("e4"), ContactKind::Soil, 0.01);
+        assert!(drift < 1e-9, "{drift:e}");
+    }
 }

@@ -146,8 +146,10 @@ impl CornerSide {
         let (dz, dv) = self.input.rates(t);
         let p = self.corner.params();
         let (k, c, m2) = (p.k, p.c, p.m2);
-        let dfz_dy = (self.contact(y2 + DIFF_Y, v2) - self.contact(y2 - DIFF_Y, v2)) / (2.0 * DIFF_Y);
-        let dfz_dv = (self.contact(y2, v2 + DIFF_V) - self.contact(y2, v2 - DIFF_V)) / (2.0 * DIFF_V);
+        let dfz_dy =
+            (self.contact(y2 + DIFF_Y, v2) - self.contact(y2 - DIFF_Y, v2)) / (2.0 * DIFF_Y);
+        let dfz_dv =
+            (self.contact(y2, v2 + DIFF_V) - self.contact(y2, v2 - DIFF_V)) / (2.0 * DIFF_V);
         CornerSignals {
             f: -self.corner.suspension(z, v, y2, v2),
             // d/dt of -(k (y2s + z_a - y2) + c (v_a - v2)).
@@ -275,7 +277,18 @@ impl ChassisSide {
             let h = self.t - u.t0;
             let correction = if self.design.impulse && h > 0.0 {
                 // What the corner pushed over the last step against what its signals said.
-                let said = h * (u.s.f + if self.design.rates { 0.5 * u.s.df * h } else { 0.0 });
+                let mut said = h
+                    * (u.s.f
+                        + if self.design.rates {
+                            0.5 * u.s.df * h
+                        } else {
+                            0.0
+                        });
+                if u.s.used.curved && self.design.anchor == Anchor::Echo {
+                    // The prediction from the tangent gave the curve's part too, through the
+                    // spring: -k (a tau^2 / 2) over the step (the wheel's response left out).
+                    said -= u.s.k * u.s.used.a * h * h * h / 6.0;
+                }
                 (s.impulse - u.s.impulse - said) / h
             } else {
                 0.0
@@ -377,7 +390,10 @@ pub fn run(case: Case, design: SuspensionDesign, order: Order, h: f64) -> Record
             }
             transfer(&mut chassis, &mut corners);
         }
-        if !record.push(k as f64 * crate::master::SAMPLE_EVERY, sample(&chassis, &mut corners)) {
+        if !record.push(
+            k as f64 * crate::master::SAMPLE_EVERY,
+            sample(&chassis, &mut corners),
+        ) {
             break 'run;
         }
     }
@@ -400,4 +416,128 @@ fn sample(chassis: &ChassisSide, corners: &mut [CornerSide]) -> Sample {
         out.fz[i] = c.contact(y2, v2);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::{BodyKind, ContactKind, Road};
+    use lunar_rover::rover::chassis::ChassisRun;
+    use lunar_rover::rover::corner_run::{CornerInputs, CornerRun};
+
+    const CASE: Case = Case {
+        road: Road::ClassC,
+        body: BodyKind::Lrv,
+        contact: ContactKind::Soil,
+        standing: false,
+    };
+
+    fn corner_side(input: Motion) -> CornerSide {
+        let corner = CASE.corners()[0].clone();
+        let (speed, slip) = CASE.drive();
+        CornerSide {
+            i: 0,
+            case: CASE,
+            x: [corner.static_height(), 0.0, corner.params().x_start, 0.0],
+            corner,
+            speed,
+            slip,
+            t: 0.0,
+            input,
+        }
+    }
+
+    fn held(z: f64, v: f64) -> Motion {
+        Motion {
+            z,
+            dz: 0.0,
+            v,
+            ..Motion::default()
+        }
+    }
+
+    #[test]
+    fn the_corner_side_is_the_corner_fmus_run() {
+        let mut side = corner_side(held(0.003, 0.02));
+        let (v, s) = CASE.drive();
+        let mut run = CornerRun::start(CASE.corners()[0].clone(), 0.0).expect("run");
+        let u = CornerInputs {
+            z_a: 0.003,
+            v_a: 0.02,
+            v,
+            q_ext: 0.0,
+            s,
+        };
+        for _ in 0..50 {
+            side.advance(1e-3);
+            run.advance(1e-3, &u).expect("step");
+        }
+        assert_eq!(&side.x[..3], &run.state()[..3]);
+        assert!((side.x[0] - CASE.corners()[0].static_height()).abs() > 1e-4);
+    }
+
+    #[test]
+    fn the_chassis_side_is_the_chassis_fmus_body() {
+        let setup = CASE.setup();
+        let design = SuspensionDesign {
+            rates: false,
+            prediction: Prediction::Fixed {
+                k: setup.chassis.k_coupling,
+                c: setup.chassis.c_coupling,
+            },
+            anchor: Anchor::Own,
+            impulse: false,
+        };
+        let mut side = ChassisSide {
+            design,
+            body: setup.body(),
+            h_max: setup.chassis.h_max,
+            t: 0.0,
+            x: [0.0; 14],
+            inputs: [ForceInput::default(); 4],
+            anchor: [Motion::default(); 4],
+        };
+        let mut run = ChassisRun::start(&setup.chassis, 0.0).expect("run");
+        let forces = [40.0, -15.0, 25.0, 5.0];
+        for k in 0..20 {
+            let t = k as f64 * 1e-3;
+            let f = forces.map(|f| CornerSignals {
+                f: f * (1.0 + t),
+                ..CornerSignals::default()
+            });
+            side.set_inputs(f);
+            side.advance(1e-3);
+            run.step(t, 1e-3, &forces.map(|f| f * (1.0 + t)))
+                .expect("step");
+        }
+        for j in 0..6 {
+            let (a, b) = (side.x[j], run.state()[j]);
+            assert!((a - b).abs() <= 1e-14 * b.abs().max(1e-9), "{j}: {a} {b}");
+        }
+        assert!(side.x[2].abs() > 1e-6, "it pitched");
+    }
+
+    #[test]
+    fn an_extrapolated_input_without_rates_is_the_held_one_and_tends_to_it_with_the_step() {
+        let line = |a: f64| Motion {
+            a,
+            extrapolated: true,
+            curved: true,
+            ..held(0.003, 0.02)
+        };
+        // No rates: the same run to the last bit.
+        let (mut a, mut b) = (corner_side(held(0.003, 0.02)), corner_side(line(0.0)));
+        a.advance(2e-3);
+        b.advance(2e-3);
+        assert_eq!(a.x, b.x);
+        // With an acceleration: the difference after one step falls faster than the step.
+        let gap = |h: f64| {
+            let (mut a, mut b) = (corner_side(held(0.003, 0.02)), corner_side(line(2.0)));
+            a.advance(h);
+            b.advance(h);
+            (a.x[0] - b.x[0]).abs()
+        };
+        let (g2, g1) = (gap(2e-3), gap(1e-3));
+        assert!(g1 > 0.0 && g2 / g1 > 4.0, "{g2:e} {g1:e}");
+    }
 }

@@ -84,11 +84,10 @@ impl Vehicle {
         c.contact_at(t, (y2, v2), x, v, s).fz
     }
 
-    /// The right-hand side at `t`, `x` with the contact force of wheel i given by
-    /// `contact(self, i, y2, v2, X)`; returns dx/dt.
+    /// The right-hand side in state `x` with the contact force of wheel i given by
+    /// `contact(self, i, y2, v2, X)` (the time enters through it alone); returns dx/dt.
     pub fn derivative(
         &mut self,
-        t: f64,
         x: &VehicleState,
         mut contact: impl FnMut(&mut Vehicle, usize, f64, f64, f64) -> f64,
     ) -> VehicleState {
@@ -115,7 +114,7 @@ impl Vehicle {
     /// One RK4 step of the monolithic rover (the contact in place) of `h` s from `t`.
     pub fn monolithic_step(&mut self, t: f64, x: &VehicleState, h: f64) -> VehicleState {
         rk4::step(t, x, h, |t, x| {
-            self.derivative(t, x, |v, i, y2, v2, xf| v.contact(i, t, y2, v2, xf))
+            self.derivative(x, |v, i, y2, v2, xf| v.contact(i, t, y2, v2, xf))
         })
     }
 
@@ -172,7 +171,7 @@ mod tests {
             let s = v.sample(0.0, &x);
             assert_eq!(s.hpr, [0.0; 3], "{}", case.label());
             assert_eq!(s.force, [0.0; 4], "{}", case.label());
-            let dx = v.derivative(0.0, &x, |v, i, y2, v2, xf| v.contact(i, 0.0, y2, v2, xf));
+            let dx = v.derivative(&x, |v, i, y2, v2, xf| v.contact(i, 0.0, y2, v2, xf));
             assert!(dx[..WHEELS].iter().all(|d| *d == 0.0), "{}", case.label());
         }
     }
