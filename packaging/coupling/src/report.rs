@@ -112,7 +112,10 @@ fn header(full: bool) -> String {
          cut (the suspension force for the suspension cut, the contact force Fz for the \
          spindle cut; the largest over the four corners, each over its own peak-to-peak). \
          The suspension force of the system is that between the chassis' attachment point and \
-         the corner's wheel, both at their own states; `div`: the motion passed 1 m or 1 rad.\n\n\
+         the corner's wheel, both at their own states, and its contact force that of the wheel's \
+         state on its road (for the spindle cut: the contact at the vehicle's spindle, not the \
+         force the vehicle predicted from the node's signals); `div`: the motion passed 1 m or \
+         1 rad.\n\n\
          **Orders**: *Jacobi* (every output read, then every input set: ecos, fmpy); *GS motion \
          first* (the chassis' or vehicle's outputs given to the corners or terrain nodes before \
          their forces are read: the order the brief calls Gauss-Seidel); *GS forces first* \
