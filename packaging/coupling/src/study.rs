@@ -55,6 +55,7 @@ pub fn designs(k: f64, c: f64) -> Vec<Design> {
             prediction,
             anchor,
             impulse: false,
+            interface_mass: false,
         })
     };
     let sus_i = |rates, prediction, anchor| {
@@ -63,6 +64,7 @@ pub fn designs(k: f64, c: f64) -> Vec<Design> {
             prediction,
             anchor,
             impulse: true,
+            interface_mass: false,
         })
     };
     let fixed = Prediction::Fixed { k, c };
@@ -120,6 +122,17 @@ pub fn designs(k: f64, c: f64) -> Vec<Design> {
             key: "c4",
             label: "suspension cut, rates, linearised wheel as signals, echoed anchor",
             cut: sus(true, Prediction::Wheel, Anchor::Echo),
+        },
+        Design {
+            key: "c5",
+            label: "suspension cut, rates, linearised wheel, echoed anchor, the chassis' interface mass to the corner",
+            cut: Cut::Suspension(SuspensionDesign {
+                rates: true,
+                prediction: Prediction::Wheel,
+                anchor: Anchor::Echo,
+                impulse: false,
+                interface_mass: true,
+            }),
         },
         Design {
             key: "d0",

@@ -66,6 +66,10 @@ pub struct SuspensionDesign {
     /// fell short of that impulse over the last step (so that the momentum given to the body
     /// is the corner's, one step late).
     pub impulse: bool,
+    /// The chassis' effective mass at each attachment point as a signal: the corner moves its
+    /// attachment, over the step, as that mass under its force's departure from its own
+    /// prediction (the chassis' response to the corner, seen from the corner).
+    pub interface_mass: bool,
 }
 
 /// What a corner outputs.
@@ -96,9 +100,15 @@ struct CornerSide {
     speed: f64,
     slip: f64,
     t: f64,
-    /// `[y2, v2, X, integral of the force on the chassis]`.
-    x: [f64; 4],
+    /// `[y2, v2, X, integral of the force on the chassis, the attachment's deviation from
+    /// its input (m, m/s)]`.
+    x: [f64; 6],
     input: Motion,
+    /// The chassis' effective mass at the attachment point, kg, when the design passes it.
+    interface_mass: Option<f64>,
+    /// The force (N) and its rate (N/s) the corner predicts for itself over the step, from
+    /// its start: what the chassis will push back against.
+    reference: (f64, f64),
 }
 
 /// Steps of the central differences of the contact force: in y2, m, and v2, m/s.
@@ -107,20 +117,38 @@ pub const DIFF_Y: f64 = 1e-7;
 pub const DIFF_V: f64 = 1e-5;
 
 impl CornerSide {
-    fn derivative(&mut self, t: f64, x: &[f64; 4]) -> [f64; 4] {
+    fn derivative(&mut self, t: f64, x: &[f64; 6]) -> [f64; 6] {
         let (z, v) = self.input.at(t);
         self.case
             .prepare_road(&mut self.corner, self.i, t, x[2], self.speed);
-        let e = self
-            .corner
-            .wheel(t, (z, v), (x[0], x[1]), x[2], self.speed, self.slip);
-        [x[1], e.acceleration, self.speed, -e.suspension]
+        let e = self.corner.wheel(
+            t,
+            (z + x[4], v + x[5]),
+            (x[0], x[1]),
+            x[2],
+            self.speed,
+            self.slip,
+        );
+        let f = -e.suspension;
+        // The attachment as the chassis' effective mass under what the corner's force does
+        // beyond its own prediction.
+        let dv = match self.interface_mass {
+            Some(m) => (f - self.reference.0 - self.reference.1 * (t - self.t)) / m,
+            None => 0.0,
+        };
+        [x[1], e.acceleration, self.speed, f, x[5], dv]
     }
 
     fn advance(&mut self, h: f64) {
         let n = substeps(h, self.corner.params().h_max);
         let dt = h / n as f64;
         let t0 = self.t;
+        self.x[4] = 0.0;
+        self.x[5] = 0.0;
+        if self.interface_mass.is_some() {
+            let s = self.outputs();
+            self.reference = (s.f, s.df);
+        }
         let mut x = self.x;
         for j in 0..n {
             let t = t0 + j as f64 * dt;
@@ -140,8 +168,9 @@ impl CornerSide {
     }
 
     fn outputs(&mut self) -> CornerSignals {
-        let (t, [y2, v2, _, impulse]) = (self.t, self.x);
-        let a2 = self.derivative(t, &self.x.clone())[1];
+        let (t, [y2, v2, _, impulse, _, _]) = (self.t, self.x);
+        let at_input = [self.x[0], self.x[1], self.x[2], self.x[3], 0.0, 0.0];
+        let a2 = self.derivative(t, &at_input)[1];
         let (z, v) = self.input.at(t);
         let (dz, dv) = self.input.rates(t);
         let p = self.corner.params();
@@ -272,6 +301,15 @@ impl ChassisSide {
         })
     }
 
+    /// The body's effective mass at each attachment point, kg: `1/(1/M + x^2/I_pitch +
+    /// y^2/I_roll)`, the mass a force there alone accelerates (a signal of the design that
+    /// passes it; constant for this rigid body).
+    fn effective_masses(&self) -> [f64; 4] {
+        let b = &self.body;
+        b.corner_positions()
+            .map(|(x, y)| 1.0 / (1.0 / b.mass + x * x / b.pitch_inertia + y * y / b.roll_inertia))
+    }
+
     fn set_inputs(&mut self, s: [CornerSignals; 4]) {
         for (u, s) in self.inputs.iter_mut().zip(s) {
             let h = self.t - u.t0;
@@ -333,12 +371,21 @@ pub fn run(case: Case, design: SuspensionDesign, order: Order, h: f64) -> Record
         .map(|(i, corner)| CornerSide {
             i,
             case,
-            x: [corner.static_height(), 0.0, corner.params().x_start, 0.0],
+            x: [
+                corner.static_height(),
+                0.0,
+                corner.params().x_start,
+                0.0,
+                0.0,
+                0.0,
+            ],
             corner,
             speed,
             slip,
             t: 0.0,
             input: Motion::default(),
+            interface_mass: None,
+            reference: (0.0, 0.0),
         })
         .collect();
     let mut chassis = ChassisSide {
@@ -354,9 +401,11 @@ pub fn run(case: Case, design: SuspensionDesign, order: Order, h: f64) -> Record
         let read_forces = |corners: &mut [CornerSide]| -> [CornerSignals; 4] {
             std::array::from_fn(|i| corners[i].outputs())
         };
+        let masses = chassis.effective_masses();
         let give_motion = |corners: &mut [CornerSide], m: [Motion; 4]| {
-            for (c, m) in corners.iter_mut().zip(m) {
+            for ((c, m), mass) in corners.iter_mut().zip(m).zip(masses) {
                 c.input = m;
+                c.interface_mass = design.interface_mass.then_some(mass);
             }
         };
         match order {
@@ -411,7 +460,7 @@ fn sample(chassis: &ChassisSide, corners: &mut [CornerSide]) -> Sample {
         ..Sample::default()
     };
     for (i, c) in corners.iter_mut().enumerate() {
-        let [y2, v2, _, _] = c.x;
+        let [y2, v2, ..] = c.x;
         out.force[i] = -c.corner.suspension(at[i].0, at[i].1, y2, v2);
         out.fz[i] = c.contact(y2, v2);
     }
@@ -438,12 +487,21 @@ mod tests {
         CornerSide {
             i: 0,
             case: CASE,
-            x: [corner.static_height(), 0.0, corner.params().x_start, 0.0],
+            x: [
+                corner.static_height(),
+                0.0,
+                corner.params().x_start,
+                0.0,
+                0.0,
+                0.0,
+            ],
             corner,
             speed,
             slip,
             t: 0.0,
             input,
+            interface_mass: None,
+            reference: (0.0, 0.0),
         }
     }
 
@@ -487,6 +545,7 @@ mod tests {
             },
             anchor: Anchor::Own,
             impulse: false,
+            interface_mass: false,
         };
         let mut side = ChassisSide {
             design,
