@@ -118,7 +118,7 @@ fn header(full: bool) -> String {
          1 rad.\n\n\
          **Orders**: *Jacobi* (every output read, then every input set: ecos, fmpy); *GS motion \
          first* (the chassis' or vehicle's outputs given to the corners or terrain nodes before \
-         their forces are read: the order the brief calls Gauss-Seidel); *GS forces first* \
+         their forces are read: the issue's Gauss-Seidel order); *GS forces first* \
          (the reverse).\n\n\
          **Target** (column `target` and the summary): at 1 ms body within 0.5 % and the \
          interface force within 1 %; at 10 ms bounded and all within 5 %; the body's and the \
