@@ -263,7 +263,7 @@ impl Corner {
             s,
             t,
         };
-        let r = self.params.r;
+        let r = self.spec.contact.wheel.r;
         self.contact.force(r, &w, &mut self.terrain, &self.grid)
     }
 

@@ -355,7 +355,7 @@ fn the_contact_alone_is_the_contact_of_the_wheel_evaluation() {
             contact_model,
             ..Params::default()
         };
-        let mut c = Corner::new(&p, -2.29, Track::Right, (0.0, 0.0)).expect("corner");
+        let mut c = Corner::new(&p.corner(), -2.29, Track::Right, (0.0, 0.0)).expect("corner");
         let y2 = c.static_height() - 0.004;
         let mut loaded = 0;
         for (t, x, v2) in [(0.0, 0.0, 0.0), (0.37, 1.03, -0.2), (1.5, 4.2, 0.31)] {
@@ -376,7 +376,7 @@ fn a_road_sample_gives_the_contact_that_height_and_rate() {
         road_method: crate::params::RoadMethod::External,
         ..Params::default()
     };
-    let mut c = Corner::new(&p, 0.0, Track::Left, (0.0, 0.0)).expect("corner");
+    let mut c = Corner::new(&p.corner(), 0.0, Track::Left, (0.0, 0.0)).expect("corner");
     let y2 = c.static_height();
     let flat = c.contact_at(2.0, (y2, 0.0), 5.0, 2.78, 0.0);
     c.set_road_sample(0.003, 0.05, 2.0);

@@ -80,6 +80,19 @@ pub fn study(full: bool) -> String {
         }
         eprintln!("{} done", case.label());
     }
+    // The cost column: the best of three runs at 1 ms on the main case, Jacobi (the machine
+    // is shared: the least disturbed run is the one that measures the code).
+    if let Some(main) = main_case(&cases) {
+        let case = cases[main];
+        let best = |run: &dyn Fn() -> f64| (0..3).map(|_| run()).fold(f64::INFINITY, f64::min);
+        mono_cost[main] = best(&|| study::reference(case).wall / case.stop());
+        for cell in cells.iter_mut().filter(|c| {
+            c.case == main && c.order == Order::Jacobi && (c.step - 0.001).abs() < 1e-12
+        }) {
+            let d = designs[cell.design];
+            cell.cost = best(&|| d.run(case, Order::Jacobi, 0.001).wall / case.stop());
+        }
+    }
     let mut text = String::new();
     let _ = writeln!(text, "{}", header(full));
     let _ = writeln!(text, "{}", designs_table(&designs));
@@ -93,6 +106,14 @@ pub fn study(full: bool) -> String {
         }
     }
     text
+}
+
+/// The index of the main case (class C road, LRV body, soil) in `cases`, if there.
+fn main_case(cases: &[Case]) -> Option<usize> {
+    use crate::case::{BodyKind, ContactKind, Road};
+    cases.iter().position(|c| {
+        c.body == BodyKind::Lrv && c.road == Road::ClassC && c.contact == ContactKind::Soil
+    })
 }
 
 /// The report's title and how it measures.
@@ -153,20 +174,15 @@ fn cells_of(cells: &[Cell], d: usize, c: usize, order: Order) -> Vec<&Cell> {
 /// every step it reaches the target in each order, its worst errors at 1 ms and 10 ms, and
 /// its cost.
 fn summary(designs: &[Design], cases: &[Case], cells: &[Cell], mono: &[f64]) -> String {
-    use crate::case::{BodyKind, ContactKind, Road};
-    let main = cases
-        .iter()
-        .position(|c| {
-            c.body == BodyKind::Lrv && c.road == Road::ClassC && c.contact == ContactKind::Soil
-        })
-        .unwrap_or(0);
+    use crate::case::ContactKind;
+    let main = main_case(cases).unwrap_or(0);
     let mut t = format!(
         "## Summary\n\nPer contact: on how many of the cases run at every step (the LRV body's; \
          every case with `--full`) the design reaches the target, in each order (J: Jacobi, M: GS \
          motion first, F: GS forces first); the worst body and interface-force error (%) over \
          those cases and the three orders at 1 ms and at 10 ms; the cost: wall-clock ms per \
-         simulated s at 1 ms on the class C road, LRV body, soil, Jacobi (one process, no FMI \
-         calls; the monolithic rover: {:.1} ms).\n\n\
+         simulated s at 1 ms on the class C road, LRV body, soil, Jacobi, the best of three runs \
+         (one process, no FMI calls; the monolithic rover: {:.1} ms).\n\n\
          | key | soil J / M / F | soil 1 ms | soil 10 ms | rigid J / M / F | rigid 1 ms | rigid 10 ms | cost |\n\
          |---|---|---|---|---|---|---|---|\n",
         1e3 * mono.get(main).copied().unwrap_or(f64::NAN)

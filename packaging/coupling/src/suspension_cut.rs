@@ -140,7 +140,7 @@ impl CornerSide {
     }
 
     fn advance(&mut self, h: f64) {
-        let n = substeps(h, self.corner.params().h_max);
+        let n = substeps(h, self.corner.spec().h_max);
         let dt = h / n as f64;
         let t0 = self.t;
         self.x[4] = 0.0;
@@ -173,8 +173,8 @@ impl CornerSide {
         let a2 = self.derivative(t, &at_input)[1];
         let (z, v) = self.input.at(t);
         let (dz, dv) = self.input.rates(t);
-        let p = self.corner.params();
-        let (k, c, m2) = (p.k, p.c, p.m2);
+        let p = self.corner.spec();
+        let (k, c, m2) = (p.suspension.k, p.suspension.c, p.contact.wheel.m2);
         let dfz_dy =
             (self.contact(y2 + DIFF_Y, v2) - self.contact(y2 - DIFF_Y, v2)) / (2.0 * DIFF_Y);
         let dfz_dv =
@@ -371,14 +371,7 @@ pub fn run(case: Case, design: SuspensionDesign, order: Order, h: f64) -> Record
         .map(|(i, corner)| CornerSide {
             i,
             case,
-            x: [
-                corner.static_height(),
-                0.0,
-                corner.params().x_start,
-                0.0,
-                0.0,
-                0.0,
-            ],
+            x: [corner.static_height(), 0.0, corner.spec().x0, 0.0, 0.0, 0.0],
             corner,
             speed,
             slip,
@@ -487,14 +480,7 @@ mod tests {
         CornerSide {
             i: 0,
             case: CASE,
-            x: [
-                corner.static_height(),
-                0.0,
-                corner.params().x_start,
-                0.0,
-                0.0,
-                0.0,
-            ],
+            x: [corner.static_height(), 0.0, corner.spec().x0, 0.0, 0.0, 0.0],
             corner,
             speed,
             slip,

@@ -61,7 +61,7 @@ impl Vehicle {
         for (i, c) in corners.iter().enumerate() {
             x[WHEELS + 2 * i] = c.static_height();
         }
-        x[X] = corners[0].params().x_start;
+        x[X] = corners[0].spec().x0;
         let body = case.setup().body();
         (
             Vehicle {
@@ -103,7 +103,8 @@ impl Vehicle {
             forces[i] = -suspension;
             dx[WHEELS + 2 * i] = v2;
             // The wheel's equation of `Corner::wheel`.
-            dx[WHEELS + 2 * i + 1] = (suspension - c.static_load() + fz) / c.params().m2;
+            dx[WHEELS + 2 * i + 1] =
+                (suspension - c.static_load() + fz) / c.spec().contact.wheel.m2;
         }
         let acc = self.body.accelerations(&forces, 0.0);
         dx[..WHEELS].copy_from_slice(&Body::derivative(&s, &acc));
