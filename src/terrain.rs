@@ -415,6 +415,74 @@ impl Terrain {
     }
 }
 
+/// Everything of a [`Terrain`] that evaluating and stepping change, except the road caches
+/// (the profile's node blocks and last segment, the envelope's blocks: memoisation of pure
+/// functions, which give the same bits whether or not they are undone): what a run restores to
+/// undo a refused step in place (see [`Terrain::undo_point`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TerrainUndo {
+    /// A profile road: its [`Terrain::set_ahead`] flag and its held segment
+    /// ([`Terrain::hold_segment`]).
+    Profile {
+        /// The `ahead` flag.
+        ahead: bool,
+        /// The held segment.
+        segment: Option<LinearSegment>,
+    },
+    /// The time-filter road's state.
+    TimeFilter(TimeFilterMark),
+    /// The external road's height and ramp.
+    External(ExternalRoad),
+}
+
+impl Terrain {
+    /// The discrete state now, to return to with [`Terrain::undo`].
+    #[inline]
+    pub fn undo_point(&self) -> TerrainUndo {
+        match self {
+            Terrain::Profile { ahead, segment, .. } => TerrainUndo::Profile {
+                ahead: *ahead,
+                segment: *segment,
+            },
+            Terrain::TimeFilter(tf) => TerrainUndo::TimeFilter(TimeFilterMark {
+                q: tf.road.height(),
+                counter: tf.road.counter(),
+                interval: tf.interval,
+                q_start: tf.q_start,
+                q_end: tf.q_end,
+            }),
+            Terrain::External(e) => TerrainUndo::External(*e),
+        }
+    }
+
+    /// Returns to a [`Terrain::undo_point`] of this terrain, bit for bit (a point of another
+    /// kind of road is ignored: it cannot be this terrain's).
+    #[inline]
+    pub fn undo(&mut self, point: TerrainUndo) {
+        match (self, point) {
+            (
+                Terrain::Profile { ahead, segment, .. },
+                TerrainUndo::Profile {
+                    ahead: a,
+                    segment: s,
+                },
+            ) => {
+                *ahead = a;
+                *segment = s;
+            }
+            (Terrain::TimeFilter(tf), TerrainUndo::TimeFilter(m)) => {
+                tf.road.restore(m.q, m.counter);
+                tf.interval = m.interval;
+                tf.q_start = m.q_start;
+                tf.q_end = m.q_end;
+            }
+            (Terrain::External(e), TerrainUndo::External(saved)) => *e = saved,
+            // A point of another terrain: nothing of it belongs here.
+            _ => {}
+        }
+    }
+}
+
 #[inline]
 fn profile_sample(road: &mut ProfileRoad, x: f64, v: f64, dx: f64, ahead: bool) -> GroundSample {
     let (h, slope) = match road {

@@ -11,7 +11,7 @@ use crate::model_description::enums::{ContactModel, CornerContactModel, CornerRo
 use crate::model_description::rover_corner::{self as md, Calculated, Inputs, Outputs, Params};
 use crate::params::RoadMethod;
 use crate::rover::corner::{Corner, Track};
-use crate::rover::corner_run::{CornerInputs, CornerRun, STATES};
+use crate::rover::corner_run::{CornerInputs, CornerInstant, CornerRun, STATES};
 use crate::table_params;
 use fmi2::export::instance::within_declared_bounds;
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
@@ -100,7 +100,23 @@ impl Params {
 pub struct LunarRoverCorner {
     params: Params,
     inputs: Inputs,
-    run: Option<CornerRun>,
+    run: Option<Running>,
+}
+
+/// The run and the outputs of its current instant under the current inputs, kept only while
+/// every one is finite: a getter hands them out without evaluating the wheel again.
+#[derive(Clone, Debug)]
+struct Running {
+    run: CornerRun,
+    outputs: Outputs,
+}
+
+impl Running {
+    /// The run with its outputs under `inputs`, if every one is finite.
+    fn new(mut run: CornerRun, inputs: &Inputs) -> Result<Running, String> {
+        let outputs = outputs_of(&mut run, inputs)?;
+        Ok(Running { run, outputs })
+    }
 }
 
 /// The inputs of a run.
@@ -117,6 +133,11 @@ fn run_inputs(i: &Inputs) -> CornerInputs {
 /// The outputs of `run` under `inputs`, if every one is finite.
 fn outputs_of(run: &mut CornerRun, inputs: &Inputs) -> Result<Outputs, String> {
     let now = run.instant(&run_inputs(inputs));
+    outputs_at(run, &now)
+}
+
+/// The outputs of `run` whose instant now is `now`, if every one is finite.
+fn outputs_at(run: &CornerRun, now: &CornerInstant) -> Result<Outputs, String> {
     let m = run.metrics();
     let x = run.state();
     let o = Outputs {
@@ -169,18 +190,17 @@ impl LunarRoverCorner {
     }
 
     /// The outputs now (before the run: at its start).
-    fn outputs(&mut self) -> Result<Outputs, String> {
-        let inputs = self.inputs;
-        match &mut self.run {
-            Some(run) => outputs_of(run, &inputs),
-            None => outputs_of(&mut self.trial_run()?, &inputs),
+    fn outputs(&self) -> Result<Outputs, String> {
+        match &self.run {
+            Some(r) => Ok(r.outputs),
+            None => outputs_of(&mut self.trial_run()?, &self.inputs),
         }
     }
 
     /// The calculated parameters (before the run: of the current parameters).
     fn calculated(&self) -> Result<Calculated, String> {
         let c = match &self.run {
-            Some(run) => calculated_of(run.corner()),
+            Some(r) => calculated_of(r.run.corner()),
             None => calculated_of(self.trial_run()?.corner()),
         };
         c.check_finite(|| "among the calculated parameters".into())
@@ -205,8 +225,11 @@ impl Model for LunarRoverCorner {
             .params
             .corner((self.inputs.q_ext, self.inputs.s))
             .map_err(|e| e.to_string())?;
-        let mut run = CornerRun::start(corner, start).map_err(|e| e.to_string())?;
-        outputs_of(&mut run, &self.inputs)?;
+        let running = Running::new(
+            CornerRun::start(corner, start).map_err(|e| e.to_string())?,
+            &self.inputs,
+        )?;
+        let run = &running.run;
         let c = calculated_of(run.corner());
         let message = format!(
             "initialised: wheel at X = {} m on the {} track (seed {}), static height y2 = {} m, sinkage z0 = {} m, F_static = {} N",
@@ -221,7 +244,7 @@ impl Model for LunarRoverCorner {
             c.z0,
             c.f_static
         );
-        self.run = Some(run);
+        self.run = Some(running);
         Ok(message)
     }
 
@@ -230,18 +253,27 @@ impl Model for LunarRoverCorner {
     }
 
     fn time(&self) -> Option<f64> {
-        self.run.as_ref().map(|r| r.time())
+        self.run.as_ref().map(|r| r.run.time())
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let inputs = self.inputs;
-        let run = self.run.as_mut().ok_or("no run (internal error)")?;
-        let mut next = run
-            .advanced(h, &run_inputs(&inputs))
+        let Running { run, outputs } = self.run.as_mut().ok_or("no run (internal error)")?;
+        // In place, undone on error: the instance stays at its communication point.
+        let before = run.undo_point();
+        let end = run
+            .advance(h, &run_inputs(&inputs))
             .map_err(|e| e.to_string())?;
-        outputs_of(&mut next, &inputs)?;
-        *run = next;
-        Ok(())
+        match outputs_at(run, &end) {
+            Ok(o) => {
+                *outputs = o;
+                Ok(())
+            }
+            Err(e) => {
+                run.undo(before);
+                Err(e)
+            }
+        }
     }
 
     fn get_real(&mut self, index: usize) -> Result<f64, String> {
@@ -280,8 +312,8 @@ impl Model for LunarRoverCorner {
                 inputs.check_declared_ranges().map_err(|e| e.to_string())?;
                 // Every evaluation sets the road input first: evaluating the run in place
                 // leaves nothing of a refused value.
-                if let Some(run) = &mut self.run {
-                    outputs_of(run, &inputs)?;
+                if let Some(r) = &mut self.run {
+                    r.outputs = outputs_of(&mut r.run, &inputs)?;
                 }
                 self.inputs = inputs;
                 Ok(())
@@ -305,7 +337,7 @@ impl Model for LunarRoverCorner {
         for v in [i.z_a, i.v_a, i.v, i.q_ext, i.s] {
             w.f64(v);
         }
-        match &self.run {
+        match self.run.as_ref().map(|r| &r.run) {
             Some(run) => {
                 w.u32(1);
                 let (q_ext, slip) = run.corner().start_inputs();
@@ -382,10 +414,11 @@ impl Model for LunarRoverCorner {
                     x[2] - model.params.x_start,
                     elapsed,
                 )?;
-                let mut run = CornerRun::restore(corner, experiment.start, t, x, peaks)?;
-                outputs_of(&mut run, &model.inputs)
-                    .map_err(|e| format!("it is no state of this model: {e}"))?;
-                model.run = Some(run);
+                let run = CornerRun::restore(corner, experiment.start, t, x, peaks)?;
+                model.run = Some(
+                    Running::new(run, &model.inputs)
+                        .map_err(|e| format!("it is no state of this model: {e}"))?,
+                );
             }
             f => return Err(format!("bad run flag {f}")),
         }

@@ -21,7 +21,7 @@
 use crate::contact::{Contact, ContactForce, WheelState};
 use crate::error::SimError;
 use crate::params::{ContactModel, Params, RoadMethod};
-use crate::terrain::{Terrain, TimeGrid};
+use crate::terrain::{Terrain, TerrainUndo, TimeGrid};
 
 /// Seed offset of the right track: its road is the left track's spectrum from another seed
 /// (independent tracks).
@@ -242,5 +242,20 @@ impl Corner {
     pub fn road_height(&mut self, x: f64) -> f64 {
         let xw = self.wheel_position(x);
         self.terrain.ground(xw, 0.0, 0.0, &self.grid).height
+    }
+
+    /// The discrete state of the corner's terrain (the held road input, the road's held
+    /// segment and `ahead` flag), to return to with [`Corner::undo`]. The contact keeps no
+    /// state of its own: the corner has no hysteretic soil.
+    #[inline]
+    pub fn undo_point(&self) -> TerrainUndo {
+        self.terrain.undo_point()
+    }
+
+    /// Returns to a [`Corner::undo_point`] of this corner, bit for bit (the road caches, pure
+    /// memoisation, stay as they are).
+    #[inline]
+    pub fn undo(&mut self, point: TerrainUndo) {
+        self.terrain.undo(point);
     }
 }

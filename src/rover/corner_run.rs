@@ -6,6 +6,7 @@
 
 use super::corner::{Corner, WheelEvaluation};
 use crate::error::SimError;
+use crate::terrain::TerrainUndo;
 
 /// Wheel-centre height, m.
 const Y2: usize = 0;
@@ -73,6 +74,17 @@ pub struct CornerMetrics {
     pub z_rms: f64,
     /// Peak sinkage, m (0 if never in contact).
     pub z_peak: f64,
+}
+
+/// What [`CornerRun::undo`] returns a run to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CornerUndo {
+    /// Time, s.
+    t: f64,
+    x: CornerState,
+    /// Peak |deflection| and sinkage, m.
+    peaks: (f64, f64),
+    terrain: TerrainUndo,
 }
 
 /// A corner's run.
@@ -232,18 +244,36 @@ impl CornerRun {
         self.derivatives(self.t, &x, u, &mut dx)
     }
 
-    /// Advances by `h` s under the inputs `u` held (see [`CornerRun::advanced`]). On error the
-    /// run is unchanged.
-    pub fn advance(&mut self, h: f64, u: &CornerInputs) -> Result<(), SimError> {
-        *self = self.advanced(h, u)?;
-        Ok(())
+    /// What a step changes (the time, the state, the peaks and the terrain's discrete state),
+    /// to return to with [`CornerRun::undo`].
+    #[inline]
+    pub fn undo_point(&self) -> CornerUndo {
+        CornerUndo {
+            t: self.t,
+            x: self.x,
+            peaks: (self.d_peak, self.z_peak),
+            terrain: self.corner.undo_point(),
+        }
     }
 
-    /// The run advanced by `h` s under the inputs `u` held, in `ceil(h / h_max)` equal RK4
+    /// Returns to a [`CornerRun::undo_point`] of this run, bit for bit: what the run computes
+    /// from there is what it computed then (the road caches it keeps are memoisation of pure
+    /// functions).
+    #[inline]
+    pub fn undo(&mut self, point: CornerUndo) {
+        self.t = point.t;
+        self.x = point.x;
+        (self.d_peak, self.z_peak) = point.peaks;
+        self.corner.undo(point.terrain);
+    }
+
+    /// Advances in place by `h` s under the inputs `u` held, in `ceil(h / h_max)` equal RK4
     /// sub-steps (a step within a millionth of a whole number of `h_max` takes that number,
-    /// as the chassis does); an error for a value that is not finite or a step of more than
-    /// [`MAX_SUBSTEPS`].
-    pub fn advanced(&self, h: f64, u: &CornerInputs) -> Result<CornerRun, SimError> {
+    /// as the chassis does), and returns the instant at the step's end; an error for a value
+    /// that is not finite or a step of more than [`MAX_SUBSTEPS`]. On error the run is as it
+    /// was (see [`CornerRun::undo`]): the step is undone rather than taken on a copy, for a
+    /// copy of the corner (its road caches) costs more than the step.
+    pub fn advance(&mut self, h: f64, u: &CornerInputs) -> Result<CornerInstant, SimError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(SimError::Step(format!("step {h} s (allowed: finite, > 0)")));
         }
@@ -254,29 +284,37 @@ impl CornerRun {
                 h / h_max
             )));
         }
-        let n = super::chassis::substeps(h, h_max);
-        let sub = h / n as f64;
-        let mut trial = self.clone();
-        trial.corner.set_road_input(u.q_ext);
+        let before = self.undo_point();
+        let result = self.integrate(h, super::chassis::substeps(h, h_max), u);
+        if result.is_err() {
+            self.undo(before);
+        }
+        result
+    }
+
+    /// The body of [`CornerRun::advance`] in `n` sub-steps, which undoes it on error.
+    fn integrate(&mut self, h: f64, n: u64, u: &CornerInputs) -> Result<CornerInstant, SimError> {
+        let (t, sub) = (self.t, h / n as f64);
+        self.corner.set_road_input(u.q_ext);
         // Peaks at the sub-step ends: the first evaluation of each RK4 step is the instant at
         // the previous sub-step's end, so only the last end needs an evaluation of its own.
         for j in 0..n {
-            let t0 = self.t + j as f64 * sub;
-            let start = trial.rk4(t0, sub, u);
+            let t0 = t + j as f64 * sub;
+            let start = self.rk4(t0, sub, u);
             if j > 0 {
-                trial.sample_peaks(&start);
+                self.sample_peaks(&start);
             }
         }
-        let end = trial.instant(u);
-        trial.sample_peaks(&end);
-        trial.t = self.t + h;
-        if let Some(j) = trial.x.iter().position(|v| !v.is_finite()) {
+        self.t = t + h;
+        let end = self.instant(u);
+        self.sample_peaks(&end);
+        if let Some(j) = self.x.iter().position(|v| !v.is_finite()) {
             return Err(SimError::Step(format!(
-                "the corner's state {j} became {} in the step from t = {} s",
-                trial.x[j], self.t
+                "the corner's state {j} became {} in the step from t = {t} s",
+                self.x[j]
             )));
         }
-        Ok(trial)
+        Ok(end)
     }
 
     /// One classical RK4 step of `h` from `t`; returns the instant at its start (its first
