@@ -2,7 +2,10 @@
 //! `fixed_step_algorithm` and fmpy's `simulate_ssp`. Every instance steps from t to t + h with
 //! the inputs it was given at t (zero-order hold), then every connection transfers. In
 //! initialisation mode it propagates the outputs to the inputs once per component, as ecos
-//! does, so the initial values reach every input.
+//! does, so the initial values reach every input. A transfer reads every instance's connected
+//! outputs in one `fmi2GetReal`, then sets every instance's connected inputs in one
+//! `fmi2SetReal` (each in the order of the connections): the same values as one call per
+//! connection, with fewer calls.
 
 use crate::{FmuLibrary, Instance};
 use model_description::schema::FmiModelDescription;
@@ -23,12 +26,64 @@ pub struct LoadedFmu<'a> {
 /// A resolved connection: (source instance, source VR, destination instance, destination VR).
 type Link = (usize, u32, usize, u32);
 
+/// The values one instance gives or takes in a transfer: its value references, and where each
+/// value is in the master's buffer of connection values.
+struct Batch {
+    instance: usize,
+    vrs: Vec<u32>,
+    /// The slot of each value in the buffer (reads: a contiguous range from `slots[0]`).
+    slots: Vec<usize>,
+}
+
+/// The reads and writes of `links`, one [`Batch`] per instance in the order of first
+/// appearance, the values in the buffer in the order of the reads.
+fn batches(links: &[Link]) -> (Vec<Batch>, Vec<Batch>) {
+    let group = |key: &dyn Fn(&Link) -> (usize, u32)| {
+        let mut out: Vec<(usize, Vec<(u32, usize)>)> = Vec::new();
+        for (k, l) in links.iter().enumerate() {
+            let (i, vr) = key(l);
+            match out.iter_mut().find(|(j, _)| *j == i) {
+                Some((_, v)) => v.push((vr, k)),
+                None => out.push((i, vec![(vr, k)])),
+            }
+        }
+        out
+    };
+    let reads = group(&|l| (l.0, l.1));
+    // Link k's value goes to the slot of its place among the reads.
+    let mut slot_of = vec![0; links.len()];
+    for (n, k) in reads
+        .iter()
+        .flat_map(|(_, v)| v.iter().map(|x| x.1))
+        .enumerate()
+    {
+        slot_of[k] = n;
+    }
+    let batch = |(instance, v): (usize, Vec<(u32, usize)>)| Batch {
+        instance,
+        vrs: v.iter().map(|x| x.0).collect(),
+        slots: v.iter().map(|x| slot_of[x.1]).collect(),
+    };
+    let writes = group(&|l| (l.2, l.3));
+    (
+        reads.into_iter().map(batch).collect(),
+        writes.into_iter().map(batch).collect(),
+    )
+}
+
 /// The fixed-step Jacobi master over a [`System`].
 pub struct Master<'a> {
     names: Vec<String>,
     descriptions: Vec<&'a FmiModelDescription>,
     instances: Vec<Instance<'a>>,
     links: Vec<Link>,
+    /// The transfer's reads and writes.
+    reads: Vec<Batch>,
+    writes: Vec<Batch>,
+    /// The connection values of a transfer, in the order of the reads.
+    values: Vec<f64>,
+    /// The values of one write.
+    scratch: Vec<f64>,
     /// Current time, s.
     t: f64,
 }
@@ -40,8 +95,14 @@ fn value_reference(d: &FmiModelDescription, comp: &str, var: &str) -> Result<u32
         .ok_or_else(|| format!("{comp}: no variable {var}"))
 }
 
-/// The status check of one call, with the instance's last log lines on failure.
-fn checked(inst: &Instance<'_>, name: &str, what: &str, st: crate::Status) -> Result<(), String> {
+/// The status check of one call, with the instance's last log lines on failure. `what` is
+/// formatted only then: the master checks every call of every step.
+fn checked(
+    inst: &Instance<'_>,
+    name: &str,
+    what: impl std::fmt::Display,
+    st: crate::Status,
+) -> Result<(), String> {
     st.check().map_err(|e| {
         let logs: Vec<String> = inst
             .logs()
@@ -101,7 +162,7 @@ impl<'a> Master<'a> {
                     ParamValue::Real(x) => inst.set_real(&[vr], &[*x]),
                     ParamValue::Integer(i) => inst.set_integer(&[vr], &[*i]),
                 };
-                checked(&inst, &c.name, &format!("setting {name}"), st)?;
+                checked(&inst, &c.name, format_args!("setting {name}"), st)?;
             }
             let st = inst.setup_experiment(None, start, None);
             checked(&inst, &c.name, "fmi2SetupExperiment", st)?;
@@ -123,11 +184,16 @@ impl<'a> Master<'a> {
             let (a, b) = (index(&k.from.0)?, index(&k.to.0)?);
             links.push((a, vr(a, &k.from.1)?, b, vr(b, &k.to.1)?));
         }
+        let (reads, writes) = batches(&links);
         let mut master = Master {
             names,
             descriptions: descs,
             instances,
+            values: vec![0.0; links.len()],
+            scratch: Vec::with_capacity(links.len()),
             links,
+            reads,
+            writes,
             t: start,
         };
         for _ in 0..master.instances.len() {
@@ -141,17 +207,22 @@ impl<'a> Master<'a> {
         Ok(master)
     }
 
-    /// Copies every connected output to its input.
+    /// Copies every connected output to its input: every read, then every write.
     fn transfer(&mut self) -> Result<(), String> {
-        let mut values = Vec::with_capacity(self.links.len());
-        for &(a, vr_a, _, _) in &self.links {
-            let v = self.instances[a]
-                .get_real(&[vr_a])
-                .map_err(|e| format!("{}: fmi2GetReal failed: {e}", self.names[a]))?[0];
-            values.push(v);
+        for r in &self.reads {
+            let start = r.slots.first().copied().unwrap_or(0);
+            let out = &mut self.values[start..start + r.vrs.len()];
+            let a = r.instance;
+            self.instances[a]
+                .get_real_into(&r.vrs, out)
+                .check()
+                .map_err(|e| format!("{}: fmi2GetReal failed: {e}", self.names[a]))?;
         }
-        for (&(_, _, b, vr_b), v) in self.links.iter().zip(values) {
-            let st = self.instances[b].set_real(&[vr_b], &[v]);
+        for w in &self.writes {
+            self.scratch.clear();
+            self.scratch.extend(w.slots.iter().map(|&k| self.values[k]));
+            let b = w.instance;
+            let st = self.instances[b].set_real(&w.vrs, &self.scratch);
             checked(&self.instances[b], &self.names[b], "fmi2SetReal", st)?;
         }
         Ok(())
@@ -163,7 +234,7 @@ impl<'a> Master<'a> {
         let t = self.t;
         for (inst, name) in self.instances.iter_mut().zip(&self.names) {
             let st = inst.do_step(t, h, true);
-            checked(inst, name, &format!("fmi2DoStep(t = {t}, h = {h})"), st)?;
+            checked(inst, name, format_args!("fmi2DoStep(t = {t}, h = {h})"), st)?;
         }
         self.transfer()?;
         self.t = t + h;
@@ -205,7 +276,7 @@ impl<'a> Master<'a> {
             return Err(format!("{comp}.{var} is driven by a connection"));
         }
         let st = self.instances[i].set_real(&[vr], &[value]);
-        checked(&self.instances[i], comp, &format!("setting {var}"), st)
+        checked(&self.instances[i], comp, format_args!("setting {var}"), st)
     }
 
     /// Terminates every instance.

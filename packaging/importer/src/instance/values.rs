@@ -20,6 +20,18 @@ impl Instance<'_> {
         Status::from_raw(s).check().map(|_| v)
     }
 
+    /// `fmi2GetReal` into `out` (no allocation, for a master's every step);
+    /// `Status::Error` when the lengths differ.
+    pub fn get_real_into(&self, vrs: &[u32], out: &mut [f64]) -> Status {
+        if vrs.len() != out.len() {
+            return Status::Error;
+        }
+        // SAFETY: both arrays have vrs.len() elements.
+        Status::from_raw(unsafe {
+            (self.f().fmi2GetReal)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        })
+    }
+
     /// `fmi2GetInteger` (also Enumerations).
     pub fn get_integer(&self, vrs: &[u32]) -> Result<Vec<i32>, Status> {
         let mut v = vec![0; vrs.len()];

@@ -81,11 +81,13 @@ impl Logger {
 
     /// True if `category` is enabled (errors are always enabled).
     pub fn is_enabled(&self, category: &str) -> bool {
+        // With every category off (the usual case) no name is looked up: every FMI call asks.
         category == LOG_ERROR
-            || self
-                .category_index(category)
-                .map(|i| self.enabled[i])
-                .unwrap_or(false)
+            || (self.enabled.contains(&true)
+                && self
+                    .category_index(category)
+                    .map(|i| self.enabled[i])
+                    .unwrap_or(false))
     }
 
     /// Logs `message` under `category` with `status`, if the category is enabled.
