@@ -54,6 +54,7 @@ fn test_models_from(value: Option<&str>) -> Result<bool, String> {
 pub const USAGE: &str = "usage: packaging [build] [--host-glibc] [--host-only] [--test-models]
        packaging run [--stop SECONDS] [--step SECONDS] [--out DIR] [--set name=value]... [--host-glibc] [--host-only]
        packaging rover [--stop SECONDS] [--out DIR] [--host-glibc] [--host-only]
+       packaging rover-speed [--stop SECONDS] [--host-glibc] [--host-only]
        packaging reference FMU OUT
 
 build  build the release libraries portable to glibc 2.17 (cargo-zigbuild and zig, installed
@@ -82,7 +83,11 @@ reference FMU OUT
 rover  build, then run LunarRover.ssp (the chassis and four corners) through the Jacobi master
        and the monolithic rover of the same vehicle to SECONDS (default 10): print their
        agreement at communication steps of 10 to 1 ms and the speed of both, write
-       DIR/LunarRover.csv and DIR/LunarRover.svg (DIR = <workspace>/out)";
+       DIR/LunarRover.csv and DIR/LunarRover.svg (DIR = <workspace>/out)
+rover-speed
+       build, then time LunarRover.ssp at 1 ms steps through the Jacobi master against the
+       monolithic rover to SECONDS (default 10), in turn, five runs of each, and print the
+       speed of both and their ratio (a benchmark: it prints figures)";
 
 fn parse_f64(flag: &str, v: Option<String>) -> Result<f64, String> {
     let v = v.ok_or_else(|| format!("{flag} needs a value"))?;

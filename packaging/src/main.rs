@@ -29,6 +29,7 @@ mod portable;
 mod quarter_car_fmu;
 mod report;
 mod road_fmu;
+mod rover_speed;
 mod rover_system;
 mod run_job;
 mod sim;
@@ -78,6 +79,8 @@ fn main() -> ExitCode {
         Some("rover") => {
             parse_run(args).and_then(|o| Paths::discover().and_then(|p| run_job::rover(&p, &o)))
         }
+        Some("rover-speed") => parse_run(args)
+            .and_then(|o| Paths::discover().and_then(|p| run_job::rover_speed(&p, &o))),
         Some("reference") => match (args.next(), args.next(), args.next()) {
             (Some(fmu), Some(out), None) => {
                 quarter_car_fmu::reference_cmd(Path::new(&fmu), Path::new(&out))

@@ -372,6 +372,10 @@ fn figure(system: &Motion, reference: &Motion, step: f64) -> svg::Figure {
     }
 }
 
+/// Timed runs of each of the system and the monolithic rover behind the `rover` command's
+/// speed figure (see [`crate::rover_speed`]).
+pub const SPEED_REPEATS: usize = 3;
+
 /// The communication steps of the `rover` command's tables, s.
 pub const TABLE_STEPS: [f64; 5] = [0.01, 0.005, 0.002, 0.001, 0.0005];
 
@@ -393,15 +397,10 @@ pub fn rover_cmd(
     };
     let fmus = load_fmus(paths, chassis_fmu, corner_fmu)?;
     let every = 0.01;
-    let (reference, mono_wall) = monolithic(&setup, stop, every)?;
-    let (system, system_wall) = cosimulate(&fmus, &setup, 0.001, stop, every)?;
-    println!(
-        "speed: the 5 FMUs at 1 ms steps {:.1} simulated s per s, the monolithic rover (RK4 at {} ms) {:.1} (ratio {:.2})",
-        stop / system_wall,
-        setup.corner.h_max * 1e3,
-        stop / mono_wall,
-        mono_wall / system_wall
-    );
+    let (reference, _) = monolithic(&setup, stop, every)?;
+    let (system, _) = cosimulate(&fmus, &setup, 0.001, stop, every)?;
+    let speed = crate::rover_speed::measure(&fmus, &setup, 0.001, stop, SPEED_REPEATS)?;
+    println!("{}", speed.line(setup.corner.h_max));
     let decoupled = setup.decoupled();
     let (dref, _) = monolithic(&decoupled, stop, every)?;
     let held = setup.with_force_prediction(false);

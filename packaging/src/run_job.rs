@@ -35,6 +35,36 @@ pub fn rover(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     )
 }
 
+/// Timed runs of each of the system and the monolithic rover behind `rover-speed`.
+const SPEED_REPEATS: usize = 5;
+
+/// `rover-speed`: builds, then times the rover system at 1 ms steps against the monolithic
+/// rover (to `--stop`, default 10 s) and prints the speeds and their ratio.
+pub fn rover_speed(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
+    if opts.step.is_some() || !opts.settings.is_empty() || opts.out.is_some() {
+        return Err(format!(
+            "rover-speed takes --stop, --host-glibc and --host-only only\n{USAGE}"
+        ));
+    }
+    let built = build_fmus::build(
+        paths,
+        BuildOptions::from_env(opts.host_glibc, opts.host_only)?,
+    )?;
+    let fmus = rover_system::load_fmus(
+        paths,
+        built.fmu(RegisteredFmu::LunarRoverChassis),
+        built.fmu(RegisteredFmu::LunarRoverCorner),
+    )?;
+    let stop = opts.stop.unwrap_or(10.0);
+    let setup = lunar_rover::rover::system::RoverSetup {
+        stop,
+        ..Default::default()
+    };
+    let speed = crate::rover_speed::measure(&fmus, &setup, 0.001, stop, SPEED_REPEATS)?;
+    println!("{}", speed.line(setup.corner.h_max));
+    Ok(())
+}
+
 pub fn run(paths: &Paths, opts: &RunOptions) -> Result<(), String> {
     let built = build_fmus::build(
         paths,
