@@ -9,6 +9,7 @@ use crate::table_params;
 use fmi2::export::codec::{ByteReader, ByteWriter};
 use fmi2::export::{Experiment, Interface, Model, ModelInfo};
 use model_description::table::Causality;
+use std::cell::Cell;
 
 /// The run and the outputs of its current instant under the current inputs.
 #[derive(Clone, Debug)]
@@ -24,6 +25,10 @@ pub struct LunarRoverChassis {
     params: Params,
     inputs: Inputs,
     run: Option<Run>,
+    /// Before the run, the outputs of the current parameters and inputs once asked (a master
+    /// reads every output in initialisation mode, and each would set up a chassis); cleared
+    /// by every setter.
+    before_run: Cell<Option<Outputs>>,
 }
 
 impl LunarRoverChassis {
@@ -39,11 +44,18 @@ impl LunarRoverChassis {
 
     /// The outputs now (before the run: those of the chassis at rest under the current inputs).
     pub fn outputs(&self) -> Result<Outputs, String> {
-        match &self.run {
-            Some(run) => Ok(run.outputs),
-            None => ChassisRun::start(&self.params, 0.0)
-                .map_err(|e| format!("outputs are not available with the current parameters: {e}"))?
-                .checked_outputs(&self.inputs.forces()),
+        match (&self.run, self.before_run.get()) {
+            (Some(run), _) => Ok(run.outputs),
+            (None, Some(o)) => Ok(o),
+            (None, None) => {
+                let o = ChassisRun::start(&self.params, 0.0)
+                    .map_err(|e| {
+                        format!("outputs are not available with the current parameters: {e}")
+                    })?
+                    .checked_outputs(&self.inputs.forces())?;
+                self.before_run.set(Some(o));
+                Ok(o)
+            }
         }
     }
 }
@@ -56,6 +68,7 @@ impl Model for LunarRoverChassis {
             params: Params::default(),
             inputs: Inputs::default(),
             run: None,
+            before_run: Cell::new(None),
         }
     }
 
@@ -101,12 +114,16 @@ impl Model for LunarRoverChassis {
         match var.causality {
             Causality::Parameter => self.params.real(index),
             Causality::Input => self.inputs.real(index),
-            _ => self.outputs()?.real(index),
+            _ => match &self.run {
+                Some(run) => run.outputs.real(index),
+                None => self.outputs()?.real(index),
+            },
         }
         .ok_or_else(|| format!("'{}' is not bound (internal error)", var.name))
     }
 
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
+        self.before_run.set(None);
         let var = &md::TABLE.variables[index];
         match var.causality {
             Causality::Input => {
@@ -114,7 +131,9 @@ impl Model for LunarRoverChassis {
                 inputs.set_real(index, value);
                 inputs.check_declared_ranges().map_err(|e| e.to_string())?;
                 if let Some(run) = &mut self.run {
-                    run.outputs = run.chassis.checked_outputs(&inputs.forces())?;
+                    run.outputs = run
+                        .chassis
+                        .checked_outputs_from(&run.outputs, &inputs.forces())?;
                 }
                 self.inputs = inputs;
                 Ok(())
@@ -172,6 +191,7 @@ impl Model for LunarRoverChassis {
             params,
             inputs,
             run,
+            before_run: Cell::new(None),
         })
     }
 }

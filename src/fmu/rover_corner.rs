@@ -101,21 +101,58 @@ pub struct LunarRoverCorner {
     params: Params,
     inputs: Inputs,
     run: Option<Running>,
+    /// Before the run, the outputs of the current parameters and inputs once asked (a master
+    /// reads the outputs in initialisation mode, and each would set up a corner); cleared by
+    /// every setter.
+    before_run: Option<Outputs>,
 }
 
-/// The run and the outputs of its current instant under the current inputs, kept only while
-/// every one is finite: a getter hands them out without evaluating the wheel again.
+/// The run, its current instant under the current inputs and the outputs of that instant,
+/// kept only while every one is finite: a getter hands them out without evaluating the wheel
+/// again.
 #[derive(Clone, Debug)]
 struct Running {
     run: CornerRun,
+    now: CornerInstant,
     outputs: Outputs,
 }
 
 impl Running {
     /// The run with its outputs under `inputs`, if every one is finite.
     fn new(mut run: CornerRun, inputs: &Inputs) -> Result<Running, String> {
-        let outputs = outputs_of(&mut run, inputs)?;
-        Ok(Running { run, outputs })
+        let now = run.instant(&run_inputs(inputs));
+        let outputs = outputs_at(&run, &now)?;
+        Ok(Running { run, now, outputs })
+    }
+
+    /// Takes the inputs `inputs` (the instance's until now: `before`), if every output is
+    /// finite under them; else it stays as it was. A new attachment point alone (the
+    /// chassis' motion, set at every step) moves the suspension only: the contact of the
+    /// instant stays.
+    fn take_inputs(&mut self, before: &Inputs, inputs: &Inputs) -> Result<(), String> {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let attachment_only = same(before.v, inputs.v)
+            && same(before.q_ext, inputs.q_ext)
+            && same(before.s, inputs.s);
+        if attachment_only {
+            let now = self.run.moved_attachment(&self.now, &run_inputs(inputs));
+            let mut o = self.outputs;
+            (o.force, o.a2, o.d) = attachment_outputs(&now);
+            // The other outputs do not depend on the attachment point: they are finite.
+            let bad = [("F", o.force), ("a2", o.a2), ("d", o.d)]
+                .into_iter()
+                .find(|(_, v)| !v.is_finite());
+            crate::finite::check(bad, || format!("at t = {} s", self.run.time()))
+                .map_err(|e| e.to_string())?;
+            (self.now, self.outputs) = (now, o);
+            return Ok(());
+        }
+        // Every full evaluation sets the road input first: evaluating the run in place
+        // leaves nothing of a refused value.
+        let now = self.run.instant(&run_inputs(inputs));
+        self.outputs = outputs_at(&self.run, &now)?;
+        self.now = now;
+        Ok(())
     }
 }
 
@@ -136,16 +173,23 @@ fn outputs_of(run: &mut CornerRun, inputs: &Inputs) -> Result<Outputs, String> {
     outputs_at(run, &now)
 }
 
+/// The outputs of the instant `now` that depend on the attachment point: the force on the
+/// chassis `F`, the wheel's acceleration `a2` and the deflection `d`.
+fn attachment_outputs(now: &CornerInstant) -> (f64, f64, f64) {
+    (now.force, now.wheel.acceleration, now.deflection)
+}
+
 /// The outputs of `run` whose instant now is `now`, if every one is finite.
 fn outputs_at(run: &CornerRun, now: &CornerInstant) -> Result<Outputs, String> {
     let m = run.metrics();
     let x = run.state();
+    let (force, a2, d) = attachment_outputs(now);
     let o = Outputs {
-        force: now.force,
+        force,
         y2: x[0],
         v2: x[1],
-        a2: now.wheel.acceleration,
-        d: now.deflection,
+        a2,
+        d,
         distance: run.corner().wheel_position(x[2]),
         q: now.wheel.contact.ground,
         z: now.wheel.contact.sinkage,
@@ -190,10 +234,15 @@ impl LunarRoverCorner {
     }
 
     /// The outputs now (before the run: at its start).
-    fn outputs(&self) -> Result<Outputs, String> {
-        match &self.run {
-            Some(r) => Ok(r.outputs),
-            None => outputs_of(&mut self.trial_run()?, &self.inputs),
+    fn outputs(&mut self) -> Result<Outputs, String> {
+        match (&self.run, self.before_run) {
+            (Some(r), _) => Ok(r.outputs),
+            (None, Some(o)) => Ok(o),
+            (None, None) => {
+                let o = outputs_of(&mut self.trial_run()?, &self.inputs)?;
+                self.before_run = Some(o);
+                Ok(o)
+            }
         }
     }
 
@@ -217,6 +266,7 @@ impl Model for LunarRoverCorner {
             params: Params::default(),
             inputs: Inputs::default(),
             run: None,
+            before_run: None,
         }
     }
 
@@ -258,7 +308,7 @@ impl Model for LunarRoverCorner {
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let inputs = self.inputs;
-        let Running { run, outputs } = self.run.as_mut().ok_or("no run (internal error)")?;
+        let Running { run, now, outputs } = self.run.as_mut().ok_or("no run (internal error)")?;
         // In place, undone on error: the instance stays at its communication point.
         let before = run.undo_point();
         let end = run
@@ -266,7 +316,7 @@ impl Model for LunarRoverCorner {
             .map_err(|e| e.to_string())?;
         match outputs_at(run, &end) {
             Ok(o) => {
-                *outputs = o;
+                (*now, *outputs) = (end, o);
                 Ok(())
             }
             Err(e) => {
@@ -282,7 +332,10 @@ impl Model for LunarRoverCorner {
             Causality::Parameter => self.params.real(index),
             Causality::Input => self.inputs.real(index),
             Causality::CalculatedParameter => self.calculated()?.real(index),
-            _ => self.outputs()?.real(index),
+            _ => match &self.run {
+                Some(r) => r.outputs.real(index),
+                None => self.outputs()?.real(index),
+            },
         }
         .ok_or_else(|| format!("'{}' is not bound (internal error)", var.name))
     }
@@ -304,16 +357,15 @@ impl Model for LunarRoverCorner {
     }
 
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
+        self.before_run = None;
         let var = &md::TABLE.variables[index];
         match var.causality {
             Causality::Input => {
                 let mut inputs = self.inputs;
                 inputs.set_real(index, value);
                 inputs.check_declared_ranges().map_err(|e| e.to_string())?;
-                // Every evaluation sets the road input first: evaluating the run in place
-                // leaves nothing of a refused value.
                 if let Some(r) = &mut self.run {
-                    r.outputs = outputs_of(&mut r.run, &inputs)?;
+                    r.take_inputs(&self.inputs, &inputs)?;
                 }
                 self.inputs = inputs;
                 Ok(())
@@ -327,6 +379,7 @@ impl Model for LunarRoverCorner {
     }
 
     fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
+        self.before_run = None;
         self.params = table_params::with_integer(&self.params, index, value)?;
         Ok(())
     }
@@ -373,6 +426,7 @@ impl Model for LunarRoverCorner {
             params,
             inputs,
             run: None,
+            before_run: None,
         };
         match r.u32()? {
             // Before the run: parameters the setters could have left (a rule on two of them,

@@ -420,11 +420,8 @@ impl ChassisRun {
     pub fn outputs(&self, forces: &[f64; 4]) -> Outputs {
         let x = &self.x;
         let [fl, fr, rl, rr] = self.chassis.body.attachments(&body_state(x));
-        let (acc, seat) = self.chassis.accelerations(forces);
-        let a_w: [f64; 2] =
-            std::array::from_fn(|j| self.chassis.wk.output(&wk_state(x, j), seat[j]));
         let elapsed = self.t - self.grid.t0;
-        Outputs {
+        let mut o = Outputs {
             z_fl: fl.0,
             v_fl: fl.1,
             z_fr: fr.0,
@@ -439,13 +436,14 @@ impl ChassisRun {
             heave_rate: x[HEAVE_RATE],
             pitch_rate: x[PITCH_RATE],
             roll_rate: x[ROLL_RATE],
-            a_heave: acc[0],
-            a_pitch: acc[1],
-            a_roll: acc[2],
-            a_seat_l: seat[0],
-            a_seat_r: seat[1],
-            a_w_l: a_w[0],
-            a_w_r: a_w[1],
+            // Set by `force_outputs`.
+            a_heave: 0.0,
+            a_pitch: 0.0,
+            a_roll: 0.0,
+            a_seat_l: 0.0,
+            a_seat_r: 0.0,
+            a_w_l: 0.0,
+            a_w_r: 0.0,
             a_w_rms_l: rms(x[INT_AW2[0]], elapsed),
             a_w_rms_r: rms(x[INT_AW2[1]], elapsed),
             vdv_l: x[INT_AW4[0]].sqrt().sqrt(),
@@ -456,7 +454,34 @@ impl ChassisRun {
             roll_rms: rms(x[INT_ROLL2], elapsed),
             pitch_peak: self.peaks[0],
             roll_peak: self.peaks[1],
-        }
+        };
+        self.force_outputs(&mut o, forces);
+        o
+    }
+
+    /// Sets the outputs of `o` that depend on the input forces `forces` N (the body's and the
+    /// seats' accelerations and the weighted ones; the others are functions of the state).
+    fn force_outputs(&self, o: &mut Outputs, forces: &[f64; 4]) {
+        let (acc, seat) = self.chassis.accelerations(forces);
+        let a_w: [f64; 2] =
+            std::array::from_fn(|j| self.chassis.wk.output(&wk_state(&self.x, j), seat[j]));
+        [o.a_heave, o.a_pitch, o.a_roll] = acc;
+        [o.a_seat_l, o.a_seat_r] = seat;
+        [o.a_w_l, o.a_w_r] = a_w;
+    }
+
+    /// The outputs now under new input forces `forces` N, from `now`, the outputs now under
+    /// others (only the outputs the forces change are evaluated), if every one is finite.
+    pub fn checked_outputs_from(
+        &self,
+        now: &Outputs,
+        forces: &[f64; 4],
+    ) -> Result<Outputs, String> {
+        let mut o = *now;
+        self.force_outputs(&mut o, forces);
+        o.check_finite(|| format!("at t = {} s", self.t))
+            .map_err(|e| e.to_string())?;
+        Ok(o)
     }
 
     /// The outputs now under `forces`, if every one is finite (else the error names the first

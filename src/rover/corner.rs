@@ -214,7 +214,6 @@ impl Corner {
         v: f64,
         s: f64,
     ) -> WheelEvaluation {
-        let suspension = self.suspension(z_a, v_a, y2, v2);
         let w = WheelState {
             x: self.wheel_position(x),
             y2,
@@ -223,10 +222,26 @@ impl Corner {
             s,
             t,
         };
-        let p = &self.params;
-        let contact = self.contact.force(p.r, &w, &mut self.terrain, &self.grid);
+        let contact = self
+            .contact
+            .force(self.params.r, &w, &mut self.terrain, &self.grid);
+        self.loaded(contact, (z_a, v_a), (y2, v2))
+    }
+
+    /// The wheel's evaluation under the contact `contact` with the attachment point at
+    /// (`z_a` m, `v_a` m/s) and the wheel at (`y2` m, `v2` m/s): the part of
+    /// [`Corner::wheel`] that depends on the attachment point (the contact does not), so a
+    /// new attachment point needs no new contact.
+    #[inline]
+    pub fn loaded(
+        &self,
+        contact: ContactForce,
+        (z_a, v_a): (f64, f64),
+        (y2, v2): (f64, f64),
+    ) -> WheelEvaluation {
+        let suspension = self.suspension(z_a, v_a, y2, v2);
         WheelEvaluation {
-            acceleration: (suspension - self.static_load() + contact.fz) / p.m2,
+            acceleration: (suspension - self.static_load() + contact.fz) / self.params.m2,
             suspension,
             contact,
         }

@@ -218,7 +218,8 @@ impl CornerRun {
         let wheel = self
             .corner
             .wheel(t, (u.z_a, u.v_a), (x[Y2], x[V2]), x[X], u.v, u.s);
-        let d = self.corner.deflection(u.z_a, x[Y2]);
+        let now = self.instant_of(wheel, u.z_a, x[Y2]);
+        let d = now.deflection;
         let fz = wheel.contact.fz;
         let zp = wheel.contact.sinkage.max(0.0);
         dx[Y2] = x[V2];
@@ -229,11 +230,29 @@ impl CornerRun {
         dx[I_D2] = d * d;
         dx[I_Z2] = zp * zp;
         dx[I_AIR] = if wheel.contact.in_contact() { 0.0 } else { 1.0 };
+        now
+    }
+
+    /// The instant of the evaluation `wheel` with the attachment point at `z_a` m and the
+    /// wheel at `y2` m.
+    #[inline(always)]
+    fn instant_of(&self, wheel: WheelEvaluation, z_a: f64, y2: f64) -> CornerInstant {
         CornerInstant {
             force: -wheel.suspension,
             wheel,
-            deflection: d,
+            deflection: self.corner.deflection(z_a, y2),
         }
+    }
+
+    /// The instant `now` of this run's time and state under other inputs `u` that differ
+    /// from those of `now` in the attachment point only: the contact is that of `now` (it
+    /// does not depend on the attachment point), the suspension is evaluated again. The same
+    /// bits as [`CornerRun::instant`] under `u`.
+    pub fn moved_attachment(&self, now: &CornerInstant, u: &CornerInputs) -> CornerInstant {
+        let wheel = self
+            .corner
+            .loaded(now.wheel.contact, (u.z_a, u.v_a), (self.x[Y2], self.x[V2]));
+        self.instant_of(wheel, u.z_a, self.x[Y2])
     }
 
     /// The corner's quantities now under the inputs `u`.

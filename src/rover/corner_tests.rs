@@ -334,3 +334,46 @@ fn a_small_wheel_and_a_slipping_wong_reece_wheel_start_at_rest() {
     assert!(a2.abs() < 1e-9, "wheel acceleration at the start {a2}");
     assert_eq!(m.get_real(index("F")).unwrap(), 0.0);
 }
+
+#[test]
+fn a_refused_step_leaves_the_run_as_it_was_and_it_continues_bit_for_bit() {
+    // A speed that is not a number makes the state non-finite within the step: the step is
+    // refused after integrating, and undone in place.
+    for road_method in [
+        crate::params::RoadMethod::Ar1,
+        crate::params::RoadMethod::External,
+    ] {
+        let p = Params {
+            road_method,
+            h_max: 1e-4,
+            ..Params::default()
+        };
+        let mut r = run(&p, 0.0, Track::Left);
+        let u = CornerInputs {
+            q_ext: 0.01,
+            ..held(0.002, 0.01)
+        };
+        for _ in 0..50 {
+            r.advance(1e-3, &u).expect("step");
+        }
+        let twin = r.clone();
+        let before = r.undo_point();
+        let bad = CornerInputs {
+            v: f64::NAN,
+            q_ext: 0.03,
+            ..u
+        };
+        let e = r.advance(1e-3, &bad).unwrap_err();
+        assert!(e.to_string().contains("became"), "{road_method:?}: {e}");
+        assert_eq!(r.undo_point(), before, "{road_method:?}");
+        let mut twin = twin;
+        for _ in 0..50 {
+            let a = r.advance(1e-3, &u).expect("step");
+            let b = twin.advance(1e-3, &u).expect("twin's step");
+            assert_eq!(a.force.to_bits(), b.force.to_bits(), "{road_method:?}");
+        }
+        let bits = |r: &CornerRun| r.state().map(f64::to_bits);
+        assert_eq!(bits(&r), bits(&twin), "{road_method:?}");
+        assert_eq!(r.peaks(), twin.peaks(), "{road_method:?}");
+    }
+}
