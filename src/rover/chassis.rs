@@ -471,7 +471,8 @@ impl ChassisRun {
     }
 
     /// The outputs now under new input forces `forces` N, from `now`, the outputs now under
-    /// others (only the outputs the forces change are evaluated), if every one is finite.
+    /// others, all finite (only the outputs the forces change are evaluated), if every one is
+    /// finite.
     pub fn checked_outputs_from(
         &self,
         now: &Outputs,
@@ -479,8 +480,20 @@ impl ChassisRun {
     ) -> Result<Outputs, String> {
         let mut o = *now;
         self.force_outputs(&mut o, forces);
-        o.check_finite(|| format!("at t = {} s", self.t))
-            .map_err(|e| e.to_string())?;
+        // The others are those of `now`, finite: only these can have become infinite (named
+        // in the table's order, as the check of every output would).
+        let bad = [
+            ("a_heave", o.a_heave),
+            ("a_pitch", o.a_pitch),
+            ("a_roll", o.a_roll),
+            ("a_seat_L", o.a_seat_l),
+            ("a_seat_R", o.a_seat_r),
+            ("a_w_L", o.a_w_l),
+            ("a_w_R", o.a_w_r),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite());
+        crate::finite::check(bad, || format!("at t = {} s", self.t)).map_err(|e| e.to_string())?;
         Ok(o)
     }
 

@@ -27,6 +27,9 @@ pub struct Logger {
     /// The model's log categories (those of its model description), in order.
     categories: &'static [LogCategory],
     enabled: Vec<bool>,
+    /// Whether any category is enabled (every FMI call asks [`Logger::is_enabled`]; with none,
+    /// the usual case, no name is looked up).
+    any_enabled: bool,
 }
 
 // The environment pointer is the master's, passed back unchanged; the instance may be moved to
@@ -49,6 +52,7 @@ impl Logger {
             instance_name,
             categories,
             enabled: vec![logging_on; categories.len()],
+            any_enabled: logging_on && !categories.is_empty(),
         }
     }
 
@@ -60,6 +64,7 @@ impl Logger {
     /// Sets every category on or off.
     pub fn set_all(&mut self, on: bool) {
         self.enabled.iter_mut().for_each(|e| *e = on);
+        self.any_enabled = self.enabled.contains(&true);
     }
 
     /// Sets one category on or off; an unknown name is an error naming it.
@@ -75,15 +80,15 @@ impl Logger {
             self.set_all(on);
         } else {
             self.enabled[i] = on;
+            self.any_enabled = self.enabled.contains(&true);
         }
         Ok(())
     }
 
     /// True if `category` is enabled (errors are always enabled).
     pub fn is_enabled(&self, category: &str) -> bool {
-        // With every category off (the usual case) no name is looked up: every FMI call asks.
         category == LOG_ERROR
-            || (self.enabled.contains(&true)
+            || (self.any_enabled
                 && self
                     .category_index(category)
                     .map(|i| self.enabled[i])
