@@ -10,18 +10,19 @@ use crate::error::SimError;
 use crate::finite::FiniteValues;
 use crate::input_derivatives::InputDerivatives;
 use crate::outputs::Readout;
-use crate::params::{Inputs, Params};
-use crate::simulation::Simulation;
+use crate::params::Inputs;
+use crate::simulation::QuarterCarRun;
+use crate::vehicle::QuarterCarSpec;
 
-/// A [`Simulation`] whose current outputs are all finite.
+/// A [`QuarterCarRun`] whose current outputs are all finite.
 ///
 /// Under an external solver (Model Exchange) the time and states are set from outside many
 /// times per solver step: the outputs are then evaluated lazily, when next read
-/// ([`CheckedSimulation::me_current`]), and reading them fails (naming the first non-finite
+/// ([`CheckedQuarterCarRun::refresh_continuous`]), and reading them fails (naming the first non-finite
 /// one) for as long as they are not all finite.
 #[derive(Clone, Debug)]
-pub struct CheckedSimulation {
-    sim: Simulation,
+pub struct CheckedQuarterCarRun {
+    sim: QuarterCarRun,
     outputs: Readout,
     /// The time or state was set since the outputs were evaluated (Model Exchange).
     stale: bool,
@@ -37,12 +38,12 @@ fn at(t: f64) -> impl FnOnce() -> String {
     move || format!("at t = {t} s")
 }
 
-impl CheckedSimulation {
+impl CheckedQuarterCarRun {
     /// Wraps `sim` if its outputs are all finite.
-    pub fn new(sim: Simulation) -> Result<CheckedSimulation, SimError> {
+    pub fn new(sim: QuarterCarRun) -> Result<CheckedQuarterCarRun, SimError> {
         let outputs = sim.outputs();
         finite_outputs(&outputs, at(sim.time()))?;
-        Ok(CheckedSimulation {
+        Ok(CheckedQuarterCarRun {
             sim,
             outputs,
             stale: false,
@@ -53,22 +54,26 @@ impl CheckedSimulation {
     /// state: any finite state vector is one the solver may have set, so its outputs are not
     /// required to be finite now; they are evaluated (and refused while not finite) when next
     /// read, as after fmi2SetContinuousStates.
-    pub fn new_continuous(sim: Simulation) -> CheckedSimulation {
+    pub fn new_continuous(sim: QuarterCarRun) -> CheckedQuarterCarRun {
         let outputs = sim.outputs();
-        CheckedSimulation {
+        CheckedQuarterCarRun {
             sim,
             outputs,
             stale: true,
         }
     }
 
-    /// [`Simulation::start`], checked.
-    pub fn start(params: &Params, inputs: Inputs, t0: f64) -> Result<CheckedSimulation, SimError> {
-        CheckedSimulation::new(Simulation::start(params, inputs, t0)?)
+    /// [`QuarterCarRun::start`], checked.
+    pub fn start(
+        spec: &QuarterCarSpec,
+        inputs: Inputs,
+        t0: f64,
+    ) -> Result<CheckedQuarterCarRun, SimError> {
+        CheckedQuarterCarRun::new(QuarterCarRun::start(spec, inputs, t0)?)
     }
 
     /// The simulation.
-    pub fn sim(&self) -> &Simulation {
+    pub fn sim(&self) -> &QuarterCarRun {
         &self.sim
     }
 
@@ -77,7 +82,7 @@ impl CheckedSimulation {
         &self.outputs
     }
 
-    /// [`Simulation::advance`] to `t + h` s, kept only if the outputs reached are all finite;
+    /// [`QuarterCarRun::advance`] to `t + h` s, kept only if the outputs reached are all finite;
     /// on error nothing changes. (Only the outputs that change with the state are evaluated:
     /// the calculated parameters are those checked when the suspension last changed.)
     pub fn advance(&mut self, t: f64, h: f64) -> Result<(), SimError> {
@@ -93,7 +98,7 @@ impl CheckedSimulation {
         result
     }
 
-    /// [`CheckedSimulation::advance`] with inputs that follow the Taylor polynomials of
+    /// [`CheckedQuarterCarRun::advance`] with inputs that follow the Taylor polynomials of
     /// `derivatives` from their values at `t` (instead of held), ending with the inputs at their
     /// values at `t + h`, held. The external road height is a ramp through each part of the
     /// step, exact for a linear `q_ext`, so the contact sees its rate; the speed, force and
@@ -115,14 +120,14 @@ impl CheckedSimulation {
         result
     }
 
-    /// The body of [`CheckedSimulation::advance_with_input_derivatives`] (on error the caller
+    /// The body of [`CheckedQuarterCarRun::advance_with_input_derivatives`] (on error the caller
     /// restores the start).
     fn advance_ramped(&mut self, t: f64, h: f64, d: &InputDerivatives) -> Result<(), SimError> {
         let base = *self.sim.inputs();
         let parts = if d.only_linear_road() {
             1
         } else {
-            (h / self.sim.params().h_max).ceil().clamp(1.0, 1e9) as u64
+            (h / self.sim.spec().corner.h_max).ceil().clamp(1.0, 1e9) as u64
         };
         let time = |k: u64| {
             if k == parts {
@@ -154,7 +159,7 @@ impl CheckedSimulation {
         })
     }
 
-    /// [`Simulation::set_inputs`], kept only if the outputs stay finite; on error nothing
+    /// [`QuarterCarRun::set_inputs`], kept only if the outputs stay finite; on error nothing
     /// changes.
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SimError> {
         let old = *self.sim.inputs();
@@ -162,45 +167,45 @@ impl CheckedSimulation {
         self.keep_or(|sim| sim.set_inputs(old))
     }
 
-    /// [`Simulation::set_suspension`], kept only if the outputs stay finite; on error nothing
+    /// [`QuarterCarRun::set_suspension`], kept only if the outputs stay finite; on error nothing
     /// changes.
     pub fn set_suspension(&mut self, k: f64, c: f64) -> Result<(), SimError> {
-        let (k0, c0) = (self.sim.params().k, self.sim.params().c);
+        let crate::suspension::Suspension { k: k0, c: c0 } = self.sim.spec().corner.suspension;
         self.sim.set_suspension(k, c)?;
         self.keep_or(|sim| sim.set_suspension(k0, c0))
     }
 
     /// Puts the run under an external solver (Model Exchange) from its current time and state;
     /// refuses a configuration that cannot run so, saying why.
-    pub fn me_start(&mut self) -> Result<(), SimError> {
+    pub fn enter_continuous_time(&mut self) -> Result<(), SimError> {
         self.sim.enter_continuous_time()
     }
 
-    /// Model Exchange: sets the time, s (finite, not before the start).
-    pub fn me_set_time(&mut self, t: f64) {
+    /// Under an external solver: sets the time, s (finite, not before the start).
+    pub fn set_time_continuous(&mut self, t: f64) {
         self.sim.set_time_continuous(t);
         self.stale = true;
     }
 
-    /// Model Exchange: sets the state vector (finite values); on error nothing changes.
-    pub fn me_set_states(&mut self, x: &[f64]) -> Result<(), SimError> {
+    /// Under an external solver: sets the state vector (finite values); on error nothing changes.
+    pub fn set_state_continuous(&mut self, x: &[f64]) -> Result<(), SimError> {
         self.sim.set_state_continuous(x)?;
         self.stale = true;
         Ok(())
     }
 
-    /// Model Exchange: evaluates the instant and the outputs at the time and state set, if
+    /// Under an external solver: evaluates the instant and the outputs at the time and state set, if
     /// they changed; an error names the first output that is not finite (the outputs kept are
     /// then those last found finite, and every read fails until a new time or state is set).
     #[inline]
-    pub fn me_current(&mut self) -> Result<(), SimError> {
+    pub fn refresh_continuous(&mut self) -> Result<(), SimError> {
         if self.stale {
             return self.refresh_stale();
         }
         Ok(())
     }
 
-    /// [`CheckedSimulation::me_current`] when the time or state was set (apart, so that the
+    /// [`CheckedQuarterCarRun::refresh_continuous`] when the time or state was set (apart, so that the
     /// getters of a Co-Simulation run pay only the flag's test).
     #[cold]
     #[inline(never)]
@@ -232,16 +237,16 @@ impl CheckedSimulation {
             .map_err(|e| SimError::Unsupported(e.to_string()))
     }
 
-    /// Model Exchange: the derivatives of the state vector now, every one finite (else the
+    /// Under an external solver: the derivatives of the state vector now, every one finite (else the
     /// error names the first that is not).
-    pub fn me_derivatives(&mut self) -> Result<crate::dynamics::State, SimError> {
-        self.me_current()?;
+    pub fn derivatives_now(&mut self) -> Result<crate::dynamics::State, SimError> {
+        self.refresh_continuous()?;
         let dx = self.sim.derivatives_now();
         self.all_finite(dx, &crate::dynamics::DERIVATIVE_NAMES)
     }
 
-    /// Model Exchange: the event indicators now, every one finite.
-    pub fn me_event_indicators(
+    /// Under an external solver: the event indicators now, every one finite.
+    pub fn event_indicators_now(
         &mut self,
     ) -> Result<[f64; crate::simulation::N_EVENT_INDICATORS], SimError> {
         const NAMES: [&str; crate::simulation::N_EVENT_INDICATORS] = [
@@ -249,7 +254,7 @@ impl CheckedSimulation {
             "event indicator 1 (unclamped contact force)",
             "event indicator 2 (road node ahead)",
         ];
-        self.me_current()?;
+        self.refresh_continuous()?;
         let z = self.sim.event_indicators_now();
         self.all_finite(z, &NAMES)
     }
@@ -271,28 +276,28 @@ impl CheckedSimulation {
         }
     }
 
-    /// Model Exchange: the event update at the current time and state. It moves only the
+    /// Under an external solver: the event update at the current time and state. It moves only the
     /// road-node discrete state (event indicator 2, evaluated on demand): the instant and the
     /// outputs stay as they are.
-    pub fn me_event_update(&mut self) -> Result<(), SimError> {
-        self.me_current()?;
+    pub fn event_update(&mut self) -> Result<(), SimError> {
+        self.refresh_continuous()?;
         self.sim.event_update();
         Ok(())
     }
 
-    /// Model Exchange: the solver accepted the current time and state.
-    pub fn me_completed_integrator_step(&mut self) -> Result<(), SimError> {
-        self.me_current()?;
+    /// Under an external solver: the solver accepted the current time and state.
+    pub fn completed_integrator_step(&mut self) -> Result<(), SimError> {
+        self.refresh_continuous()?;
         self.sim.completed_integrator_step();
         self.stale = true;
-        self.me_current()
+        self.refresh_continuous()
     }
 
     /// Keeps the change just made if the outputs are finite, else undoes it with `undo` (which
     /// restores a valid earlier setting, so it cannot fail) and returns the error.
     fn keep_or(
         &mut self,
-        undo: impl FnOnce(&mut Simulation) -> Result<(), SimError>,
+        undo: impl FnOnce(&mut QuarterCarRun) -> Result<(), SimError>,
     ) -> Result<(), SimError> {
         let o = self.sim.outputs();
         match finite_outputs(&o, at(self.sim.time())) {
@@ -312,10 +317,12 @@ impl CheckedSimulation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::Params;
 
     #[test]
     fn the_first_non_finite_output_is_named() {
-        let sim = Simulation::new(&Params::default()).expect("start");
+        let sim = QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
+            .expect("start");
         let mut o = sim.outputs();
         assert!(finite_outputs(&o, || "here".into()).is_ok());
         o.dynamic.a2 = f64::INFINITY;
@@ -332,18 +339,20 @@ mod tests {
     #[test]
     fn a_change_that_makes_an_output_non_finite_is_undone() {
         let bits = |o: &Readout| o.bits();
-        let mut sim = Simulation::new(&Params::default()).expect("start");
+        let mut sim =
+            QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
+                .expect("start");
         sim.advance(0.0, 0.05).expect("step");
         // A suspension stretched by 1e301 m (injected: no valid setting gets there) has finite
         // outputs with the default stiffness, an infinite spring force with the stiffest.
         sim.inject_state(crate::dynamics::Y1, 1e301);
-        let mut run = CheckedSimulation::new(sim).expect("finite outputs");
+        let mut run = CheckedQuarterCarRun::new(sim).expect("finite outputs");
         let before = *run.outputs();
         let e = run.set_suspension(1e8, 5753.0).unwrap_err();
         assert!(e.to_string().starts_with("a1 = -inf is not"), "{e}");
         assert_eq!(bits(run.outputs()), bits(&before));
         assert_eq!(bits(&run.sim().outputs()), bits(&before));
-        assert_eq!(run.sim().params().k, 6260.0);
+        assert_eq!(run.sim().spec().corner.suspension.k, 6260.0);
         // A step from there overflows: refused, and the run is where it was.
         let t = run.sim().time();
         let e = run.advance(t, 0.01).unwrap_err();
@@ -352,8 +361,10 @@ mod tests {
         assert_eq!(bits(run.outputs()), bits(&before));
         assert_eq!(bits(&run.sim().outputs()), bits(&before));
         // A simulation with a non-finite output is not accepted at all.
-        let mut bad = Simulation::new(&Params::default()).expect("start");
+        let mut bad =
+            QuarterCarRun::new(&Params::default().quarter_car().expect("valid parameters"))
+                .expect("start");
         bad.inject_state(crate::dynamics::Y1, f64::MAX);
-        assert!(CheckedSimulation::new(bad).is_err());
+        assert!(CheckedQuarterCarRun::new(bad).is_err());
     }
 }

@@ -3,7 +3,7 @@
 
 pub mod state;
 
-use crate::checked::CheckedSimulation;
+use crate::checked::CheckedQuarterCarRun;
 use crate::dynamics::NS;
 use crate::error::SimError;
 use crate::input_derivatives::InputDerivatives;
@@ -12,7 +12,7 @@ use crate::model_description::quarter_car::{RealInput, RealOutput};
 use crate::model_description::{self as md, Causality};
 use crate::outputs::Readout;
 use crate::params::{Inputs, Params};
-use crate::simulation::{N_EVENT_INDICATORS, NOMINALS, Simulation};
+use crate::simulation::{N_EVENT_INDICATORS, NOMINALS, QuarterCarRun};
 use fmi2::export::codec::{ByteReader, ByteWriter};
 use fmi2::export::{EventUpdate, Experiment, Interface, Model, ModelInfo};
 
@@ -20,10 +20,14 @@ use fmi2::export::{EventUpdate, Experiment, Interface, Model, ModelInfo};
 const _: () = assert!(NS == md::NUMBER_OF_CONTINUOUS_STATES);
 const _: () = assert!(N_EVENT_INDICATORS == md::NUMBER_OF_EVENT_INDICATORS);
 
-/// The quarter car behind the FMI layer. Its parameters and inputs have one owner at a time:
-/// before the run the model holds them; during the run the simulation does.
+/// The quarter car behind the FMI layer. It holds the parameters as the table has them (the
+/// simulation has them as the physics' [`crate::vehicle::QuarterCarSpec`]; a tuned suspension
+/// is set in both); the inputs have one owner at a time: before the run the model holds them,
+/// during the run the simulation does.
 #[derive(Clone, Debug)]
 pub struct LunarRoverQuarterCar {
+    /// The parameters (`k` and `c` as last tuned).
+    params: Params,
     phase: Phase,
     /// Time derivatives of the inputs for the next step (fmi2SetRealInputDerivatives; all zero:
     /// held inputs). Cleared by every step, and an input's by a new value of it.
@@ -37,18 +41,17 @@ enum Phase {
     /// Before initialisation: the values as set, the experiment's start time, and a simulation
     /// built from them on demand to answer getters of outputs in initialisation mode.
     Setup {
-        params: Params,
         inputs: Inputs,
         start: f64,
-        preview: Option<Box<CheckedSimulation>>,
+        preview: Option<Box<CheckedQuarterCarRun>>,
     },
     /// The run (after fmi2ExitInitializationMode).
-    Running(CheckedSimulation),
+    Running(CheckedQuarterCarRun),
 }
 
 impl LunarRoverQuarterCar {
     /// The running simulation, if the run has started.
-    pub fn run(&self) -> Option<&CheckedSimulation> {
+    pub fn run(&self) -> Option<&CheckedQuarterCarRun> {
         match &self.phase {
             Phase::Running(sim) => Some(sim),
             Phase::Setup { .. } => None,
@@ -57,10 +60,7 @@ impl LunarRoverQuarterCar {
 
     /// The parameters in effect.
     pub fn params(&self) -> &Params {
-        match &self.phase {
-            Phase::Setup { params, .. } => params,
-            Phase::Running(sim) => sim.sim().params(),
-        }
+        &self.params
     }
 
     /// The inputs in effect.
@@ -77,15 +77,14 @@ impl LunarRoverQuarterCar {
         match &mut self.phase {
             Phase::Running(sim) => {
                 // Under Model Exchange the time or states may have been set since.
-                sim.me_current().map_err(|e| e.to_string())?;
+                sim.refresh_continuous().map_err(|e| e.to_string())?;
                 Ok(sim.outputs())
             }
             Phase::Setup {
-                params,
                 inputs,
                 start,
                 preview,
-            } => Self::preview_outputs(params, *inputs, *start, preview),
+            } => Self::preview_outputs(&self.params, *inputs, *start, preview),
         }
     }
 
@@ -98,7 +97,7 @@ impl LunarRoverQuarterCar {
         params: &Params,
         inputs: Inputs,
         start: f64,
-        preview: &'a mut Option<Box<CheckedSimulation>>,
+        preview: &'a mut Option<Box<CheckedQuarterCarRun>>,
     ) -> Result<&'a Readout, String> {
         Ok(Self::preview(params, inputs, start, preview)?.outputs())
     }
@@ -109,12 +108,16 @@ impl LunarRoverQuarterCar {
         params: &Params,
         inputs: Inputs,
         start: f64,
-        preview: &'a mut Option<Box<CheckedSimulation>>,
-    ) -> Result<&'a mut CheckedSimulation, String> {
+        preview: &'a mut Option<Box<CheckedQuarterCarRun>>,
+    ) -> Result<&'a mut CheckedQuarterCarRun, String> {
         if preview.is_none() {
-            let sim = CheckedSimulation::start(params, inputs, start).map_err(|e| {
-                format!("outputs are not available with the current parameters: {e}")
-            })?;
+            let sim = params
+                .quarter_car()
+                .map_err(SimError::from)
+                .and_then(|spec| CheckedQuarterCarRun::start(&spec, inputs, start))
+                .map_err(|e| {
+                    format!("outputs are not available with the current parameters: {e}")
+                })?;
             *preview = Some(Box::new(sim));
         }
         Ok(preview.as_mut().expect("built above"))
@@ -122,15 +125,14 @@ impl LunarRoverQuarterCar {
 
     /// The run, or before it the preview simulation (Model Exchange getters in
     /// initialisation mode).
-    fn run_or_preview(&mut self) -> Result<&mut CheckedSimulation, String> {
+    fn run_or_preview(&mut self) -> Result<&mut CheckedQuarterCarRun, String> {
         match &mut self.phase {
             Phase::Running(sim) => Ok(sim),
             Phase::Setup {
-                params,
                 inputs,
                 start,
                 preview,
-            } => Self::preview(params, *inputs, *start, preview),
+            } => Self::preview(&self.params, *inputs, *start, preview),
         }
     }
 
@@ -140,18 +142,18 @@ impl LunarRoverQuarterCar {
         let name = md::VARIABLES[index].name;
         let sim = self.run_or_preview()?;
         if let Some(k) = md::quarter_car::state_position(index) {
-            sim.me_current().map_err(|e| e.to_string())?;
+            sim.refresh_continuous().map_err(|e| e.to_string())?;
             return Ok(sim.sim().state()[k]);
         }
         if let Some(k) = md::quarter_car::derivative_position(index) {
-            let dx = sim.me_derivatives().map_err(|e| e.to_string())?;
+            let dx = sim.derivatives_now().map_err(|e| e.to_string())?;
             return Ok(dx[k]);
         }
         Err(format!("'{name}' is not bound (internal error)"))
     }
 
     /// The run (Model Exchange functions that the layer allows only after initialisation).
-    fn running(&mut self) -> Result<&mut CheckedSimulation, String> {
+    fn running(&mut self) -> Result<&mut CheckedQuarterCarRun, String> {
         match &mut self.phase {
             Phase::Running(sim) => Ok(sim),
             Phase::Setup { .. } => Err("no simulation (internal error)".into()),
@@ -190,8 +192,8 @@ impl Model for LunarRoverQuarterCar {
 
     fn new() -> Self {
         LunarRoverQuarterCar {
+            params: Params::default(),
             phase: Phase::Setup {
-                params: Params::default(),
                 inputs: Inputs::default(),
                 start: 0.0,
                 preview: None,
@@ -208,15 +210,16 @@ impl Model for LunarRoverQuarterCar {
     }
 
     fn initialize(&mut self, t0: f64, interface: Interface) -> Result<String, String> {
-        let Phase::Setup { params, inputs, .. } = &self.phase else {
+        let Phase::Setup { inputs, .. } = &self.phase else {
             return Err("the run has started already (internal error)".into());
         };
+        let spec = self.params.quarter_car().map_err(|e| e.to_string())?;
         if interface == Interface::ModelExchange {
-            Simulation::check_continuous_time(params).map_err(|e| e.to_string())?;
+            QuarterCarRun::check_continuous_time(&spec).map_err(|e| e.to_string())?;
         }
-        let mut sim = CheckedSimulation::start(params, *inputs, t0).map_err(|e| e.to_string())?;
+        let mut sim = CheckedQuarterCarRun::start(&spec, *inputs, t0).map_err(|e| e.to_string())?;
         if interface == Interface::ModelExchange {
-            sim.me_start().map_err(|e| e.to_string())?;
+            sim.enter_continuous_time().map_err(|e| e.to_string())?;
         }
         let st = sim.sim().statics();
         let event = format!(
@@ -285,7 +288,7 @@ impl Model for LunarRoverQuarterCar {
             });
         }
         let sim = self.run_or_preview()?;
-        sim.me_current().map_err(|e| e.to_string())?;
+        sim.refresh_continuous().map_err(|e| e.to_string())?;
         let jac = sim.jacobian_now().map_err(|e| e.to_string())?;
         let present: Vec<Unknown> = rows.iter().flatten().copied().collect();
         let mut values = vec![0.0; present.len()];
@@ -345,7 +348,7 @@ impl Model for LunarRoverQuarterCar {
     fn get_real(&mut self, index: usize) -> Result<f64, String> {
         // The common case first: an output of the run (what a master reads every step).
         if let Phase::Running(sim) = &mut self.phase {
-            sim.me_current().map_err(|e| e.to_string())?;
+            sim.refresh_continuous().map_err(|e| e.to_string())?;
             if let Some(x) = sim.outputs().real(index) {
                 return Ok(x);
             }
@@ -394,17 +397,18 @@ impl Model for LunarRoverQuarterCar {
             Causality::Parameter => match &mut self.phase {
                 // Tunable during the run (the layer allows no other): the suspension.
                 Phase::Running(sim) => {
-                    let mut p = sim.sim().params().clone();
+                    let mut p = self.params.clone();
                     p.set_real(index, value);
-                    sim.set_suspension(p.k, p.c).map_err(|e| e.to_string())
+                    p.validate().map_err(|e| e.to_string())?;
+                    sim.set_suspension(p.k, p.c).map_err(|e| e.to_string())?;
+                    self.params = p;
+                    Ok(())
                 }
-                Phase::Setup {
-                    params, preview, ..
-                } => {
-                    let mut p = params.clone();
+                Phase::Setup { preview, .. } => {
+                    let mut p = self.params.clone();
                     p.set_real(index, value);
                     Self::check_param(var.name, &p)?;
-                    *params = p;
+                    self.params = p;
                     *preview = None;
                     Ok(())
                 }
@@ -415,18 +419,15 @@ impl Model for LunarRoverQuarterCar {
 
     fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
         let var = &md::VARIABLES[index];
-        let Phase::Setup {
-            params, preview, ..
-        } = &mut self.phase
-        else {
+        let Phase::Setup { preview, .. } = &mut self.phase else {
             return Err(format!("'{}' cannot be set during the run", var.name));
         };
-        let mut p = params.clone();
+        let mut p = self.params.clone();
         if !p.set_integer(index, value)? {
             return Err(format!("'{}' cannot be set", var.name));
         }
         Self::check_param(var.name, &p)?;
-        *params = p;
+        self.params = p;
         *preview = None;
         Ok(())
     }
@@ -436,12 +437,14 @@ impl Model for LunarRoverQuarterCar {
     }
 
     fn me_set_time(&mut self, t: f64) -> Result<(), String> {
-        self.running()?.me_set_time(t);
+        self.running()?.set_time_continuous(t);
         Ok(())
     }
 
     fn me_set_states(&mut self, x: &[f64]) -> Result<(), String> {
-        self.running()?.me_set_states(x).map_err(|e| e.to_string())
+        self.running()?
+            .set_state_continuous(x)
+            .map_err(|e| e.to_string())
     }
 
     fn me_states(&mut self, x: &mut [f64]) -> Result<(), String> {
@@ -458,7 +461,7 @@ impl Model for LunarRoverQuarterCar {
     fn me_derivatives(&mut self, dx: &mut [f64]) -> Result<(), String> {
         let d = self
             .run_or_preview()?
-            .me_derivatives()
+            .derivatives_now()
             .map_err(|e| e.to_string())?;
         dx.copy_from_slice(&d);
         Ok(())
@@ -467,22 +470,20 @@ impl Model for LunarRoverQuarterCar {
     fn me_event_indicators(&mut self, z: &mut [f64]) -> Result<(), String> {
         let e = self
             .run_or_preview()?
-            .me_event_indicators()
+            .event_indicators_now()
             .map_err(|e| e.to_string())?;
         z.copy_from_slice(&e);
         Ok(())
     }
 
     fn me_event_update(&mut self) -> Result<EventUpdate, String> {
-        self.running()?
-            .me_event_update()
-            .map_err(|e| e.to_string())?;
+        self.running()?.event_update().map_err(|e| e.to_string())?;
         Ok(EventUpdate::default())
     }
 
     fn me_completed_integrator_step(&mut self) -> Result<(), String> {
         self.running()?
-            .me_completed_integrator_step()
+            .completed_integrator_step()
             .map_err(|e| e.to_string())
     }
 
@@ -501,7 +502,6 @@ impl Model for LunarRoverQuarterCar {
         let (params, inputs, sim) = state::load(r, experiment.start)?;
         let phase = match sim {
             None => Phase::Setup {
-                params,
                 inputs,
                 start: experiment.start,
                 preview: None,
@@ -514,6 +514,7 @@ impl Model for LunarRoverQuarterCar {
         }
         let input_derivatives = InputDerivatives::from_all(d)?;
         Ok(LunarRoverQuarterCar {
+            params,
             phase,
             input_derivatives,
         })

@@ -80,9 +80,9 @@ impl Model for LunarRoverChassis {
         self.run = Some(Run { chassis, outputs });
         Ok(format!(
             "initialised at rest: M = {} kg, I_pitch = {} kg.m2, I_roll = {} kg.m2, wheelbase {} m, track {} m, seats at x = {} m, y = +-{} m; force prediction k_coupling = {} N/m, c_coupling = {} N.s/m; RK4 at h_max = {} s (fastest mode {:.4e} 1/s)",
-            p.mass,
-            p.pitch_inertia,
-            p.roll_inertia,
+            p.m,
+            p.i_pitch,
+            p.i_roll,
             p.wheelbase,
             p.track,
             p.x_seat,
@@ -124,26 +124,17 @@ impl Model for LunarRoverChassis {
 
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
         self.before_run.set(None);
-        let var = &md::TABLE.variables[index];
-        match var.causality {
-            Causality::Input => {
-                let mut inputs = self.inputs;
-                inputs.set_real(index, value);
-                inputs.check_declared_ranges().map_err(|e| e.to_string())?;
-                if let Some(run) = &mut self.run {
-                    run.outputs = run
-                        .chassis
-                        .checked_outputs_from(&run.outputs, &inputs.forces())?;
-                }
-                self.inputs = inputs;
-                Ok(())
-            }
-            Causality::Parameter => {
-                self.params = table_params::with_real(&self.params, index, value)?;
-                Ok(())
-            }
-            _ => Err(format!("'{}' cannot be set", var.name)),
+        let Some(inputs) = table_params::set_real(&mut self.params, &self.inputs, index, value)?
+        else {
+            return Ok(());
+        };
+        if let Some(run) = &mut self.run {
+            run.outputs = run
+                .chassis
+                .checked_outputs_from(&run.outputs, &inputs.forces())?;
         }
+        self.inputs = inputs;
+        Ok(())
     }
 
     fn save(&self, w: &mut ByteWriter) {

@@ -18,19 +18,20 @@
 //!
 //! What the Co-Simulation stepper tracks along its own steps (the peaks, the running RMS fed
 //! at every grid point) is sampled here at the points the solver accepts
-//! ([`Simulation::completed_integrator_step`]); the metric integrals are states, integrated
+//! ([`QuarterCarRun::completed_integrator_step`]); the metric integrals are states, integrated
 //! by the solver with the vehicle.
 //!
-//! Not every contact model and road can run so ([`Simulation::check_continuous_time`]): the
+//! Not every contact model and road can run so ([`QuarterCarRun::check_continuous_time`]): the
 //! hysteretic soil's node memory is path-dependent (it would have to be committed at points
 //! the solver may still reject, and its force has a kink at every node that enters or leaves
 //! the rim), and the time-filter road is driven by white noise drawn per grid step.
 
-use super::Simulation;
+use super::QuarterCarRun;
 use crate::contact::Contact;
 use crate::dynamics::{self, NS, State};
 use crate::error::SimError;
-use crate::params::{ContactModel, Params, RoadMethod};
+use crate::params::{ContactModel, RoadMethod};
+use crate::vehicle::QuarterCarSpec;
 
 /// Number of event indicators.
 pub const N_EVENT_INDICATORS: usize = 3;
@@ -39,7 +40,7 @@ pub const N_EVENT_INDICATORS: usize = 3;
 /// root finders of solvers locate an indicator's zero to far better than this).
 const ON_NODE: f64 = 1e-6;
 
-/// Margin of [`Simulation::reachable_distance`], m (3.3 s at the speed limit).
+/// Margin of [`QuarterCarRun::reachable_distance`], m (3.3 s at the speed limit).
 pub const REACH_MARGIN: f64 = 100.0;
 
 /// The discrete state and the sampling bookkeeping of a run under an external solver.
@@ -60,15 +61,15 @@ pub struct ContinuousTime {
 /// solver's absolute tolerance scaled by 1 is right for all of them).
 pub const NOMINALS: State = [1.0; NS];
 
-impl Simulation {
-    /// Whether `params` can run under an external solver; the error says why not.
-    pub fn check_continuous_time(params: &Params) -> Result<(), SimError> {
-        if params.contact_model == ContactModel::SoilHysteretic {
+impl QuarterCarRun {
+    /// Whether the quarter car `spec` can run under an external solver; the error says why not.
+    pub fn check_continuous_time(spec: &QuarterCarSpec) -> Result<(), SimError> {
+        if spec.corner.contact.model == ContactModel::SoilHysteretic {
             return Err(SimError::Unsupported(
                 "contact_model = soil_hysteretic cannot run in Model Exchange: its node memory is path-dependent (committed at accepted steps, which an external solver may still reject) and its force kinks at every node entering or leaving the rim; use Co-Simulation".into(),
             ));
         }
-        if params.road_method == RoadMethod::TimeFilter {
+        if spec.corner.road.method == RoadMethod::TimeFilter {
             return Err(SimError::Unsupported(
                 "road_method = time_filter cannot run in Model Exchange: it is driven by white noise drawn per internal grid step, so it has no right-hand side an external solver can evaluate; use ar1, harmonic or external, or Co-Simulation".into(),
             ));
@@ -77,9 +78,9 @@ impl Simulation {
     }
 
     /// Starts the continuous-time bookkeeping at the current time and state (after
-    /// [`Simulation::start`]; refuses what [`Simulation::check_continuous_time`] refuses).
+    /// [`QuarterCarRun::start`]; refuses what [`QuarterCarRun::check_continuous_time`] refuses).
     pub fn enter_continuous_time(&mut self) -> Result<(), SimError> {
-        Simulation::check_continuous_time(&self.params)?;
+        QuarterCarRun::check_continuous_time(&self.spec)?;
         let x = self.state()[dynamics::X];
         self.continuous = Some(ContinuousTime {
             next_breakpoint: self.breakpoint_after(x),
@@ -144,7 +145,7 @@ impl Simulation {
     /// back by `REACH_MARGIN` to what the speed limit reaches, plus the margin (a solver's
     /// trial states and a time set after the states stay far inside).
     pub fn reachable_distance(&self) -> (f64, f64) {
-        let x0 = self.params.x_start;
+        let x0 = self.spec.corner.x0;
         let elapsed = (self.t - self.grid.t0).max(0.0);
         (
             x0 - REACH_MARGIN,
@@ -165,7 +166,7 @@ impl Simulation {
     }
 
     /// The derivatives of the state vector at the evaluated instant
-    /// ([`Simulation::refresh_continuous`] first).
+    /// ([`QuarterCarRun::refresh_continuous`] first).
     pub fn derivatives_now(&self) -> State {
         let x = self.state();
         let s = &self.now;
@@ -180,7 +181,7 @@ impl Simulation {
         dx
     }
 
-    /// The event indicators at the evaluated instant ([`Simulation::refresh_continuous`]
+    /// The event indicators at the evaluated instant ([`QuarterCarRun::refresh_continuous`]
     /// first); see the module documentation.
     pub fn event_indicators_now(&self) -> [f64; N_EVENT_INDICATORS] {
         let c = &self.now.instant.contact;
@@ -213,7 +214,7 @@ impl Simulation {
     /// 2, which is evaluated on demand).
     pub fn event_update(&mut self) {
         let x = self.state()[dynamics::X];
-        let dx = self.params.dx_road;
+        let dx = self.spec.corner.road.dx_road;
         let next = match &self.continuous {
             Some(ct) if ct.next_breakpoint.is_finite() => ct.next_breakpoint,
             _ => return,

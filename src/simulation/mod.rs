@@ -5,7 +5,7 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | this one | the [`Simulation`] record, its accessors, the inputs and the tunable suspension, the evaluation of the current instant |
+//! | this one | the [`QuarterCarRun`] record, its accessors, the inputs and the tunable suspension, the evaluation of the current instant |
 //! | `start` | the static equilibrium, its linearisation ([`Statics`]) and the stability check at `h_max` |
 //! | `stepping` | the time grid and the step control: where each internal step ends, and why |
 //! | `etdrk4_step` | the general step: the four ETDRK4 stages of the right-hand side and their combination (`crate::scheme`) |
@@ -15,7 +15,7 @@
 //! | `continuous` | the run under an external solver (Model Exchange): time and states set from outside, derivatives, event indicators, event updates, accepted points |
 
 // Defined before the submodules, which use it.
-/// The right-hand side's view of a [`Simulation`] `$s`, borrowing its fields one by one (so
+/// The right-hand side's view of a [`QuarterCarRun`] `$s`, borrowing its fields one by one (so
 /// that a stage can be written straight into another field, e.g. `now`).
 macro_rules! environment {
     ($s:ident) => {
@@ -52,9 +52,10 @@ use crate::dynamics::{self, Coefficients, Environment, Instant, Stage, State};
 use crate::error::SimError;
 use crate::flight::{FlightPropagator, N_LIN};
 use crate::metrics::{RunningRms, WkFilter};
-use crate::params::{Inputs, Params};
+use crate::params::Inputs;
 use crate::scheme::{EtdCache, SuspensionModes};
 use crate::terrain::{Terrain, TimeGrid};
+use crate::vehicle::QuarterCarSpec;
 use saved_state::Restart;
 use start::linearise;
 use stepping::FAST_CONTACT_STEP;
@@ -70,7 +71,8 @@ struct Peaks {
     z: f64,
 }
 
-/// A running simulation of the quarter car.
+/// A run of the quarter car: its simulation from the static start (the rover's corner and
+/// chassis have theirs, `CornerRun` and `ChassisRun`).
 ///
 /// Its dynamic state (what an FMU state saves, `saved_state`) is the time, the state vector,
 /// the inputs, the tunable suspension, the running-RMS history, the peaks, the time-filter
@@ -78,9 +80,9 @@ struct Peaks {
 /// parameters and that state: the instant `now`, the schemes' coefficients, the grid position
 /// and the anchor of the current `advance`.
 #[derive(Clone, Debug)]
-pub struct Simulation {
-    /// The parameters (`k` and `c` as last tuned).
-    params: Params,
+pub struct QuarterCarRun {
+    /// What the quarter car is made of (its suspension as last tuned).
+    spec: QuarterCarSpec,
     /// The right-hand side's coefficients (the suspension as last tuned).
     coef: Coefficients,
     /// The inputs in effect.
@@ -145,16 +147,16 @@ pub struct Simulation {
     continuous: Option<ContinuousTime>,
 }
 
-impl Simulation {
+impl QuarterCarRun {
     /// The inputs the run started with (they define the static equilibrium and the modes; an
     /// FMU state is restored into a simulation started with them).
     pub fn initial_inputs(&self) -> &Inputs {
         &self.initial_inputs
     }
 
-    /// The parameters of this run.
-    pub fn params(&self) -> &Params {
-        &self.params
+    /// What the quarter car of this run is made of (its suspension as last tuned).
+    pub fn spec(&self) -> &QuarterCarSpec {
+        &self.spec
     }
 
     /// The inputs in effect.
@@ -225,13 +227,12 @@ impl Simulation {
     /// Changes the suspension stiffness k N/m and damping c N*s/m during a run (the tunable
     /// parameters); validated, nothing changes on error.
     pub fn set_suspension(&mut self, k: f64, c: f64) -> Result<(), SimError> {
-        let mut p = self.params.clone();
-        p.k = k;
-        p.c = c;
+        let mut p = self.spec;
+        p.corner.suspension = crate::suspension::Suspension { k, c };
         p.validate()?;
         let st = self.statics;
         self.statics = linearise(&p, st.z0, st.k_soil, st.c_soil)?;
-        self.params = p;
+        self.spec = p;
         self.coef.k = k;
         self.coef.c = c;
         self.refresh_schemes();
@@ -272,7 +273,7 @@ impl Simulation {
         Self::full_stage_at(env, t, &lin, x[dynamics::X])
     }
 
-    /// [`Simulation::full_stage`] for the state given as `[y1, v1, y2, v2, Wk states]`
+    /// [`QuarterCarRun::full_stage`] for the state given as `[y1, v1, y2, v2, Wk states]`
     /// (`flight::N_LIN` values) and distance travelled `x` m.
     #[inline(always)]
     fn full_stage_at(env: &mut Environment<'_>, t: f64, lin: &[f64; N_LIN], x: f64) -> Stage {

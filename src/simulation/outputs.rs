@@ -1,14 +1,14 @@
 //! The outputs of the current instant: the dynamic ones from the state, the instant `now` and
 //! the peaks, the calculated parameters from the static analysis.
 
-use super::Simulation;
+use super::QuarterCarRun;
 use crate::contact::{Contact, ContactForce};
 use crate::dynamics;
 use crate::jacobian::{self, Jacobian, NU, NotProvided, OutputDerivatives};
 use crate::outputs::{Calculated, Outputs, Readout};
 use crate::terramechanics::LoadLaw;
 
-impl Simulation {
+impl QuarterCarRun {
     /// The contact evaluation at the current time.
     pub fn contact_now(&self) -> &ContactForce {
         &self.now.instant.contact
@@ -48,12 +48,12 @@ impl Simulation {
             a1: now.a1,
             a2: now.a2,
             d: now.d,
-            distance: x[dynamics::X],
+            x: x[dynamics::X],
             q: now.contact.ground,
             z: now.contact.sinkage,
             fz: now.contact.fz,
             rc: now.contact.resistance,
-            drawbar_pull,
+            dp: drawbar_pull,
             torque,
             in_contact: now.contact.in_contact(),
             a_w: now.a_w,
@@ -82,8 +82,8 @@ impl Simulation {
         let st = &self.statics;
         let e = &st.eigenvalues;
         Calculated {
-            ks: self.params.ks(),
-            ct: self.params.ct(),
+            ks: self.spec.corner.contact.ks(),
+            ct: self.spec.corner.contact.ct(),
             z0: st.z0,
             k_soil: st.k_soil,
             f_mode1: st.modes[0].frequency,
@@ -132,7 +132,7 @@ impl Simulation {
     /// Drawbar pull N and driving torque N*m of the full Wong-Reece integral, where that is the
     /// load law in use on the point soil contact; zero otherwise.
     fn wong_reece_traction(&self) -> (f64, f64) {
-        match (&self.contact, self.params.load_law) {
+        match (&self.contact, self.spec.corner.contact.soil.load_law) {
             (Contact::Soil { wheel, .. }, LoadLaw::WongReeceQuadrature)
                 if self.now.instant.contact.sinkage > 0.0 =>
             {
