@@ -13,7 +13,7 @@ use crate::model_description::rover_corner::{self as md, Calculated, Inputs, Out
 use crate::params::RoadMethod;
 use crate::road::{RoadSpec, RoadSpectrum};
 use crate::rover::corner::{Corner, CornerSpec, Track};
-use crate::rover::corner_run::{CornerInputs, CornerRun, STATES};
+use crate::rover::corner_run::{CornerInputs, CornerInstant, CornerRun, STATES};
 use crate::suspension::Suspension;
 use crate::table_params;
 use crate::terramechanics::Soil;
@@ -112,7 +112,60 @@ impl Params {
 pub struct LunarRoverCorner {
     params: Params,
     inputs: Inputs,
-    run: Option<CornerRun>,
+    run: Option<Running>,
+    /// Before the run, the outputs of the current parameters and inputs once asked (a master
+    /// reads the outputs in initialisation mode, and each would set up a corner); cleared by
+    /// every setter.
+    before_run: Option<Outputs>,
+}
+
+/// The run, its current instant under the current inputs and the outputs of that instant,
+/// kept only while every one is finite: a getter hands them out without evaluating the wheel
+/// again.
+#[derive(Clone, Debug)]
+struct Running {
+    run: CornerRun,
+    now: CornerInstant,
+    outputs: Outputs,
+}
+
+impl Running {
+    /// The run with its outputs under `inputs`, if every one is finite.
+    fn new(mut run: CornerRun, inputs: &Inputs) -> Result<Running, String> {
+        let now = run.instant(&run_inputs(inputs));
+        let outputs = outputs_at(&run, &now)?;
+        Ok(Running { run, now, outputs })
+    }
+
+    /// Takes the inputs `inputs` (the instance's until now: `before`), if every output is
+    /// finite under them; else it stays as it was. A new attachment point alone (the
+    /// chassis' motion, set at every step) moves the suspension only: the contact of the
+    /// instant stays.
+    fn take_inputs(&mut self, before: &Inputs, inputs: &Inputs) -> Result<(), String> {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let attachment_only = same(before.v, inputs.v)
+            && same(before.q_ext, inputs.q_ext)
+            && same(before.s, inputs.s);
+        if attachment_only {
+            let now = self.run.moved_attachment(&self.now, &run_inputs(inputs));
+            let mut o = self.outputs;
+            (o.f, o.a2, o.d) = attachment_outputs(&now);
+            // The other outputs do not depend on the attachment point: they are finite.
+            let bad = [("F", o.f), ("a2", o.a2), ("d", o.d)]
+                .into_iter()
+                .find(|(_, v)| !v.is_finite());
+            crate::finite::check(bad, || format!("at t = {} s", self.run.time()))
+                .map_err(|e| e.to_string())?;
+            (self.now, self.outputs) = (now, o);
+            return Ok(());
+        }
+        // Every full evaluation sets the road input first: evaluating the run in place
+        // leaves nothing of a refused value.
+        let now = self.run.instant(&run_inputs(inputs));
+        self.outputs = outputs_at(&self.run, &now)?;
+        self.now = now;
+        Ok(())
+    }
 }
 
 /// The inputs of a run.
@@ -129,14 +182,26 @@ fn run_inputs(i: &Inputs) -> CornerInputs {
 /// The outputs of `run` under `inputs`, if every one is finite.
 fn outputs_of(run: &mut CornerRun, inputs: &Inputs) -> Result<Outputs, String> {
     let now = run.instant(&run_inputs(inputs));
+    outputs_at(run, &now)
+}
+
+/// The outputs of the instant `now` that depend on the attachment point: the force on the
+/// chassis `F`, the wheel's acceleration `a2` and the deflection `d`.
+fn attachment_outputs(now: &CornerInstant) -> (f64, f64, f64) {
+    (now.force, now.wheel.acceleration, now.deflection)
+}
+
+/// The outputs of `run` whose instant now is `now`, if every one is finite.
+fn outputs_at(run: &CornerRun, now: &CornerInstant) -> Result<Outputs, String> {
     let m = run.metrics();
     let x = run.state();
+    let (f, a2, d) = attachment_outputs(now);
     let o = Outputs {
-        f: now.force,
+        f,
         y2: x[0],
         v2: x[1],
-        a2: now.wheel.acceleration,
-        d: now.deflection,
+        a2,
+        d,
         x: run.corner().wheel_position(x[2]),
         q: now.wheel.contact.ground,
         z: now.wheel.contact.sinkage,
@@ -182,17 +247,21 @@ impl LunarRoverCorner {
 
     /// The outputs now (before the run: at its start).
     fn outputs(&mut self) -> Result<Outputs, String> {
-        let inputs = self.inputs;
-        match &mut self.run {
-            Some(run) => outputs_of(run, &inputs),
-            None => outputs_of(&mut self.trial_run()?, &inputs),
+        match (&self.run, self.before_run) {
+            (Some(r), _) => Ok(r.outputs),
+            (None, Some(o)) => Ok(o),
+            (None, None) => {
+                let o = outputs_of(&mut self.trial_run()?, &self.inputs)?;
+                self.before_run = Some(o);
+                Ok(o)
+            }
         }
     }
 
     /// The calculated parameters (before the run: of the current parameters).
     fn calculated(&self) -> Result<Calculated, String> {
         let c = match &self.run {
-            Some(run) => calculated_of(run.corner()),
+            Some(r) => calculated_of(r.run.corner()),
             None => calculated_of(self.trial_run()?.corner()),
         };
         c.check_finite(|| "among the calculated parameters".into())
@@ -209,6 +278,7 @@ impl Model for LunarRoverCorner {
             params: Params::default(),
             inputs: Inputs::default(),
             run: None,
+            before_run: None,
         }
     }
 
@@ -217,8 +287,11 @@ impl Model for LunarRoverCorner {
             .params
             .corner((self.inputs.q_ext, self.inputs.s))
             .map_err(|e| e.to_string())?;
-        let mut run = CornerRun::start(corner, start).map_err(|e| e.to_string())?;
-        outputs_of(&mut run, &self.inputs)?;
+        let running = Running::new(
+            CornerRun::start(corner, start).map_err(|e| e.to_string())?,
+            &self.inputs,
+        )?;
+        let run = &running.run;
         let c = calculated_of(run.corner());
         let message = format!(
             "initialised: wheel at X = {} m on the {} track (seed {}), static height y2 = {} m, sinkage z0 = {} m, F_static = {} N",
@@ -233,7 +306,7 @@ impl Model for LunarRoverCorner {
             c.z0,
             c.f_static
         );
-        self.run = Some(run);
+        self.run = Some(running);
         Ok(message)
     }
 
@@ -242,18 +315,27 @@ impl Model for LunarRoverCorner {
     }
 
     fn time(&self) -> Option<f64> {
-        self.run.as_ref().map(|r| r.time())
+        self.run.as_ref().map(|r| r.run.time())
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         let inputs = self.inputs;
-        let run = self.run.as_mut().ok_or("no run (internal error)")?;
-        let mut next = run
-            .advanced(h, &run_inputs(&inputs))
+        let Running { run, now, outputs } = self.run.as_mut().ok_or("no run (internal error)")?;
+        // In place, undone on error: the instance stays at its communication point.
+        let before = run.undo_point();
+        let end = run
+            .advance(h, &run_inputs(&inputs))
             .map_err(|e| e.to_string())?;
-        outputs_of(&mut next, &inputs)?;
-        *run = next;
-        Ok(())
+        match outputs_at(run, &end) {
+            Ok(o) => {
+                (*now, *outputs) = (end, o);
+                Ok(())
+            }
+            Err(e) => {
+                run.undo(before);
+                Err(e)
+            }
+        }
     }
 
     fn get_real(&mut self, index: usize) -> Result<f64, String> {
@@ -262,7 +344,10 @@ impl Model for LunarRoverCorner {
             Causality::Parameter => self.params.real(index),
             Causality::Input => self.inputs.real(index),
             Causality::CalculatedParameter => self.calculated()?.real(index),
-            _ => self.outputs()?.real(index),
+            _ => match &self.run {
+                Some(r) => r.outputs.real(index),
+                None => self.outputs()?.real(index),
+            },
         }
         .ok_or_else(|| format!("'{}' is not bound (internal error)", var.name))
     }
@@ -284,20 +369,20 @@ impl Model for LunarRoverCorner {
     }
 
     fn set_real(&mut self, index: usize, value: f64) -> Result<(), String> {
+        self.before_run = None;
         let Some(inputs) = table_params::set_real(&mut self.params, &self.inputs, index, value)?
         else {
             return Ok(());
         };
-        // Every evaluation sets the road input first: evaluating the run in place
-        // leaves nothing of a refused value.
-        if let Some(run) = &mut self.run {
-            outputs_of(run, &inputs)?;
+        if let Some(r) = &mut self.run {
+            r.take_inputs(&self.inputs, &inputs)?;
         }
         self.inputs = inputs;
         Ok(())
     }
 
     fn set_integer(&mut self, index: usize, value: i32) -> Result<(), String> {
+        self.before_run = None;
         self.params = table_params::with_integer(&self.params, index, value)?;
         Ok(())
     }
@@ -308,7 +393,7 @@ impl Model for LunarRoverCorner {
         for v in [i.z_a, i.v_a, i.v, i.q_ext, i.s] {
             w.f64(v);
         }
-        match &self.run {
+        match self.run.as_ref().map(|r| &r.run) {
             Some(run) => {
                 w.u32(1);
                 let (q_ext, slip) = run.corner().start_inputs();
@@ -344,6 +429,7 @@ impl Model for LunarRoverCorner {
             params,
             inputs,
             run: None,
+            before_run: None,
         };
         match r.u32()? {
             // Before the run: parameters the setters could have left (a rule on two of them,
@@ -385,10 +471,11 @@ impl Model for LunarRoverCorner {
                     x[2] - model.params.x0,
                     elapsed,
                 )?;
-                let mut run = CornerRun::restore(corner, experiment.start, t, x, peaks)?;
-                outputs_of(&mut run, &model.inputs)
-                    .map_err(|e| format!("it is no state of this model: {e}"))?;
-                model.run = Some(run);
+                let run = CornerRun::restore(corner, experiment.start, t, x, peaks)?;
+                model.run = Some(
+                    Running::new(run, &model.inputs)
+                        .map_err(|e| format!("it is no state of this model: {e}"))?,
+                );
             }
             f => return Err(format!("bad run flag {f}")),
         }

@@ -22,7 +22,7 @@ use crate::contact::{Contact, ContactForce, WheelState};
 use crate::error::SimError;
 use crate::params::{ContactModel, RoadMethod};
 use crate::road::RoadSpec;
-use crate::terrain::{Terrain, TimeGrid};
+use crate::terrain::{Terrain, TerrainUndo, TimeGrid};
 
 /// What a corner is made of ([`crate::vehicle::CornerSpec`]).
 pub use crate::vehicle::CornerSpec;
@@ -223,7 +223,6 @@ impl Corner {
         v: f64,
         s: f64,
     ) -> WheelEvaluation {
-        let suspension = self.suspension(z_a, v_a, y2, v2);
         let w = WheelState {
             x: self.wheel_position(x),
             y2,
@@ -236,8 +235,24 @@ impl Corner {
         let contact = self
             .contact
             .force(wheel.r, &w, &mut self.terrain, &self.grid);
+        self.loaded(contact, (z_a, v_a), (y2, v2))
+    }
+
+    /// The wheel's evaluation under the contact `contact` with the attachment point at
+    /// (`z_a` m, `v_a` m/s) and the wheel at (`y2` m, `v2` m/s): the part of
+    /// [`Corner::wheel`] that depends on the attachment point (the contact does not), so a
+    /// new attachment point needs no new contact.
+    #[inline]
+    pub fn loaded(
+        &self,
+        contact: ContactForce,
+        (z_a, v_a): (f64, f64),
+        (y2, v2): (f64, f64),
+    ) -> WheelEvaluation {
+        let suspension = self.suspension(z_a, v_a, y2, v2);
         WheelEvaluation {
-            acceleration: (suspension - self.static_load() + contact.fz) / wheel.m2,
+            acceleration: (suspension - self.static_load() + contact.fz)
+                / self.spec.contact.wheel.m2,
             suspension,
             contact,
         }
@@ -286,5 +301,20 @@ impl Corner {
     pub fn road_height(&mut self, x: f64) -> f64 {
         let xw = self.wheel_position(x);
         self.terrain.ground(xw, 0.0, 0.0, &self.grid).height
+    }
+
+    /// The discrete state of the corner's terrain (the held road input, the road's held
+    /// segment and `ahead` flag), to return to with [`Corner::undo`]. The contact keeps no
+    /// state of its own: the corner has no hysteretic soil.
+    #[inline]
+    pub fn undo_point(&self) -> TerrainUndo {
+        self.terrain.undo_point()
+    }
+
+    /// Returns to a [`Corner::undo_point`] of this corner, bit for bit (the road caches, pure
+    /// memoisation, stay as they are).
+    #[inline]
+    pub fn undo(&mut self, point: TerrainUndo) {
+        self.terrain.undo(point);
     }
 }

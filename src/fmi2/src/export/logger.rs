@@ -27,6 +27,9 @@ pub struct Logger {
     /// The model's log categories (those of its model description), in order.
     categories: &'static [LogCategory],
     enabled: Vec<bool>,
+    /// Whether any category is enabled (every FMI call asks [`Logger::is_enabled`]; with none,
+    /// the usual case, no name is looked up).
+    any_enabled: bool,
 }
 
 // The environment pointer is the master's, passed back unchanged; the instance may be moved to
@@ -49,6 +52,7 @@ impl Logger {
             instance_name,
             categories,
             enabled: vec![logging_on; categories.len()],
+            any_enabled: logging_on && !categories.is_empty(),
         }
     }
 
@@ -60,6 +64,7 @@ impl Logger {
     /// Sets every category on or off.
     pub fn set_all(&mut self, on: bool) {
         self.enabled.iter_mut().for_each(|e| *e = on);
+        self.any_enabled = self.enabled.contains(&true);
     }
 
     /// Sets one category on or off; an unknown name is an error naming it.
@@ -75,6 +80,7 @@ impl Logger {
             self.set_all(on);
         } else {
             self.enabled[i] = on;
+            self.any_enabled = self.enabled.contains(&true);
         }
         Ok(())
     }
@@ -82,10 +88,11 @@ impl Logger {
     /// True if `category` is enabled (errors are always enabled).
     pub fn is_enabled(&self, category: &str) -> bool {
         category == LOG_ERROR
-            || self
-                .category_index(category)
-                .map(|i| self.enabled[i])
-                .unwrap_or(false)
+            || (self.any_enabled
+                && self
+                    .category_index(category)
+                    .map(|i| self.enabled[i])
+                    .unwrap_or(false))
     }
 
     /// Logs `message` under `category` with `status`, if the category is enabled.
