@@ -747,3 +747,51 @@ fn invalid_derivatives_are_refused_with_every_violation() {
         "{e}"
     );
 }
+
+/// Every registered FMU's FMI 2.0 model description, pinned: its GUID and the FNV-1a 128 hash
+/// of its text (with the tables' fallback generation date). A change to a table, to the
+/// describer or to the XML writer that alters a description fails here and must be argued
+/// (and these values updated in the same commit); work that must leave the FMI 2.0 FMUs as
+/// they are (another FMI version from the same tables) is held to it.
+#[test]
+fn every_registered_fmi2_model_description_is_pinned() {
+    const PINNED: [(&str, &str, u128); 5] = [
+        (
+            "LunarRoverQuarterCar",
+            "{e82d88aa-38d5-c259-535c-d56945a678e1}",
+            0x86badf20f8804e66e18f135d706164ed,
+        ),
+        (
+            "RoadProfile",
+            "{09405aea-63fa-0b54-1f72-84c1a04e75b2}",
+            0x52f0bca72bee3b7db8a8b9c251949c3f,
+        ),
+        (
+            "LunarRoverCorner",
+            "{8f297850-e705-2624-0661-1f90c980d623}",
+            0x6fa074fc57f9677aff85a9e319962248,
+        ),
+        (
+            "LunarRoverChassis",
+            "{1438e109-4073-58b5-c3da-470f16492cd5}",
+            0xe72ade16a4f3997b05b1b085bd7111f5,
+        ),
+        (
+            "SpringDamper",
+            "{b2b6d1a5-3571-9062-4d1e-56a1b827eebf}",
+            0x38c9537c3354d6e73debf80099585012,
+        ),
+    ];
+    let mut seen = Vec::new();
+    for f in crate::models::REGISTRY {
+        let t = &f.table;
+        let d = build(t, t.generation_date_fallback).expect("a valid table");
+        let hash = crate::guid::fnv1a_128(d.xml.as_bytes());
+        seen.push((t.model_identifier, d.guid, hash));
+    }
+    let pinned: Vec<(&str, String, u128)> = PINNED
+        .iter()
+        .map(|&(id, g, h)| (id, g.to_string(), h))
+        .collect();
+    assert_eq!(seen, pinned);
+}
