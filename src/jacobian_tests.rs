@@ -76,7 +76,7 @@ impl Model {
             params.m2,
             params.k,
             params.c,
-            params.weight(),
+            params.corner().static_load(),
             params.r,
         );
         Model {

@@ -107,21 +107,6 @@ impl Params {
         }
     }
 
-    /// Equivalent sinkage modulus ks = kc/b + kphi of the soil in effect, N/m^(n+2).
-    pub fn ks(&self) -> f64 {
-        self.contact().ks()
-    }
-
-    /// Rigid-road contact damping ct = 2*zeta_t*sqrt(kt*m2), N*s/m.
-    pub fn ct(&self) -> f64 {
-        self.contact().ct()
-    }
-
-    /// Weight carried by the wheel, (m1 + m2)*g, N.
-    pub fn weight(&self) -> f64 {
-        (self.m1 + self.m2) * self.g
-    }
-
     /// The quarter car of these parameters, once they are checked ([`Params::validate`]).
     pub fn quarter_car(&self) -> Result<QuarterCarSpec, ParamError> {
         self.validate()?;
@@ -188,9 +173,9 @@ mod tests {
         let p = Params::default();
         p.validate().unwrap();
         Inputs::default().validate().unwrap();
-        assert!((p.weight() - 267.3).abs() < 1e-9);
-        assert!((p.ks() - 826_086.956_521_739).abs() < 1e-3);
-        assert!((p.ct() - 0.6 * (2e6f64 * 15.0).sqrt()).abs() < 1e-9);
+        assert!((p.corner().static_load() - 267.3).abs() < 1e-9);
+        assert!((p.contact().ks() - 826_086.956_521_739).abs() < 1e-3);
+        assert!((p.contact().ct() - 0.6 * (2e6f64 * 15.0).sqrt()).abs() < 1e-9);
         assert!((p.road().spectrum.gd_n0 - 4096e-6).abs() < 1e-15);
     }
 

@@ -17,6 +17,24 @@ pub fn step<const N: usize>(
     std::array::from_fn(|j| x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]))
 }
 
+/// `x` advanced by `h` s from time `t` for `dx/dt = f(t, x)` in
+/// [`super::chassis::substeps`]`(h, h_max)` equal RK4 steps, the `j`-th from `t + j*h/n`.
+pub fn advance<const N: usize>(
+    t: f64,
+    x: &[f64; N],
+    h: f64,
+    h_max: f64,
+    mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
+) -> [f64; N] {
+    let n = super::chassis::substeps(h, h_max);
+    let dt = h / n as f64;
+    let mut x = *x;
+    for j in 0..n {
+        x = step(t + j as f64 * dt, &x, dt, &mut f);
+    }
+    x
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -32,5 +50,16 @@ mod tests {
         };
         let ratio = run(10) / run(20);
         assert!((ratio - 16.0).abs() < 1.0, "{ratio}");
+    }
+
+    #[test]
+    fn advance_takes_the_sub_steps_step_would() {
+        // 1 ms at h_max = 0.3 ms: four steps of 0.25 ms, the same bits as stepping by hand.
+        let f = |t: f64, x: &[f64; 2]| [x[1], -x[0] + t];
+        let mut by_hand = [1.0, 0.0];
+        for j in 0..4 {
+            by_hand = super::step(0.5 + j as f64 * 2.5e-4, &by_hand, 2.5e-4, f);
+        }
+        assert_eq!(super::advance(0.5, &[1.0, 0.0], 1e-3, 3e-4, f), by_hand);
     }
 }

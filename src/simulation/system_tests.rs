@@ -39,7 +39,7 @@ fn starts_at_static_equilibrium_for_every_contact_model() {
         let sim =
             QuarterCarRun::start(&p.quarter_car().expect("valid parameters"), rest, 0.0).unwrap();
         let o = sim.outputs();
-        let w = p.weight();
+        let w = p.corner().static_load();
         assert!(
             (get(&o, "Fz") - w).abs() < 1e-6 * w,
             "{cm:?}: Fz {}",
@@ -157,13 +157,13 @@ fn result_does_not_depend_on_how_the_caller_slices_time() {
 fn energy(sim: &QuarterCarRun, p: &Params) -> f64 {
     let x = sim.state();
     let z = sim.contact_now().sinkage.max(0.0);
-    let ks = p.ks();
+    let ks = p.contact().ks();
     let kz = (2.0 * p.r).sqrt() * p.b * ks; // paper law, F = 1
     let e = p.n + 1.5;
     0.5 * p.m1 * x[dynamics::V1].powi(2)
         + 0.5 * p.m2 * x[dynamics::V2].powi(2)
         + 0.5 * p.k * (x[dynamics::Y1] - x[dynamics::Y2]).powi(2)
-        + p.weight() * x[dynamics::Y2]
+        + p.corner().static_load() * x[dynamics::Y2]
         + kz * z.powf(e) / e
 }
 

@@ -15,7 +15,6 @@ use crate::case::Case;
 use crate::master::{Motion, Order, Record, SAMPLE_EVERY, schedule};
 use crate::suspension_cut::{DIFF_V, DIFF_Y};
 use crate::vehicle::{Vehicle, VehicleState, WHEELS, X};
-use lunar_rover::rover::chassis::substeps;
 use lunar_rover::rover::corner::Corner;
 use lunar_rover::rover::rk4;
 use std::time::Instant;
@@ -123,13 +122,10 @@ impl Node {
     /// `h_max`), when the design needs it.
     fn advance(&mut self, h: f64, integrate: bool) {
         if integrate {
-            let n = substeps(h, self.h_max);
-            let dt = h / n as f64;
-            for j in 0..n {
-                let t = self.t + j as f64 * dt;
-                let i = rk4::step(t, &[self.impulse], dt, |t, _| [self.along(t)]);
-                self.impulse = i[0];
-            }
+            let i = rk4::advance(self.t, &[self.impulse], h, self.h_max, |t, _| {
+                [self.along(t)]
+            });
+            self.impulse = i[0];
         }
         self.t += h;
         self.last_step = h;
@@ -186,16 +182,9 @@ impl VehicleSide {
     }
 
     fn advance(&mut self, h: f64) {
-        let n = substeps(h, self.h_max);
-        let dt = h / n as f64;
-        let t0 = self.t;
-        let mut x = self.x;
-        for j in 0..n {
-            let t = t0 + j as f64 * dt;
-            x = rk4::step(t, &x, dt, |t, x| self.derivative(t, x));
-        }
-        self.x = x;
-        self.t = t0 + h;
+        let x = self.x;
+        self.x = rk4::advance(self.t, &x, h, self.h_max, |t, x| self.derivative(t, x));
+        self.t += h;
     }
 }
 

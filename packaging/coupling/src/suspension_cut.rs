@@ -15,7 +15,6 @@ use crate::case::Case;
 use crate::master::{Motion, Order, Record, schedule};
 use crate::vehicle::Sample;
 use lunar_rover::rover::body::{Body, BodyState, HEAVE, PITCH, ROLL};
-use lunar_rover::rover::chassis::substeps;
 use lunar_rover::rover::corner::Corner;
 use lunar_rover::rover::rk4;
 use std::time::Instant;
@@ -140,22 +139,16 @@ impl CornerSide {
     }
 
     fn advance(&mut self, h: f64) {
-        let n = substeps(h, self.corner.spec().h_max);
-        let dt = h / n as f64;
-        let t0 = self.t;
         self.x[4] = 0.0;
         self.x[5] = 0.0;
         if self.interface_mass.is_some() {
             let s = self.outputs();
             self.reference = (s.f, s.df);
         }
-        let mut x = self.x;
-        for j in 0..n {
-            let t = t0 + j as f64 * dt;
-            x = rk4::step(t, &x, dt, |t, x| self.derivative(t, x));
-        }
-        self.x = x;
-        self.t = t0 + h;
+        let h_max = self.corner.spec().h_max;
+        let x = self.x;
+        self.x = rk4::advance(self.t, &x, h, h_max, |t, x| self.derivative(t, x));
+        self.t += h;
     }
 
     fn contact(&mut self, y2: f64, v2: f64) -> f64 {
@@ -346,16 +339,9 @@ impl ChassisSide {
             Anchor::Own => self.outputs(),
             Anchor::Echo => self.inputs.map(|u| u.s.used.tangent()),
         };
-        let n = substeps(h, self.h_max);
-        let dt = h / n as f64;
-        let t0 = self.t;
-        let mut x = self.x;
-        for j in 0..n {
-            let t = t0 + j as f64 * dt;
-            x = rk4::step(t, &x, dt, |t, x| self.derivative(t, x));
-        }
-        self.x = x;
-        self.t = t0 + h;
+        let x = self.x;
+        self.x = rk4::advance(self.t, &x, h, self.h_max, |t, x| self.derivative(t, x));
+        self.t += h;
     }
 }
 
